@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(grainlab VERSION 0.1.0 DESCRIPTION "CFD-DEM virtual laboratory for granular soils" LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+find_program(GRAINLAB_CCACHE ccache)
+if(GRAINLAB_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRAINLAB_CCACHE})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/framework/cmake)
+include(GNUInstallDirs)
+include(GrainlabDependencies)   # find_package for every dependency, naming Debian packages
+include(GrainlabPlugin)         # grainlab_add_plugin()
+
+set(GRAINLAB_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/lib/grainlab/plugins)
+set(GRAINLAB_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/grainlab/plugins)
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+add_subdirectory(apps)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,33 @@
+# libgrainlab_core: the physics-free core (registry, experiment graph, scheduler, DEM
+# engine data structures, results). Plugins and the grainlab executable link to it.
+file(GLOB_RECURSE core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(grainlab_core SHARED ${core_sources})
+add_library(grainlab::core ALIAS grainlab_core)
+target_include_directories(grainlab_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(grainlab_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Boost::headers
+         Boost::filesystem ${CMAKE_DL_LIBS}
+  PRIVATE ${HDF5_C_LIBRARIES} ${GRAINLAB_PUGIXML_LIB})
+target_include_directories(grainlab_core SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS}
+  ${GRAINLAB_PUGIXML_INC} ${GRAINLAB_VALIJSON_INC})
+target_compile_options(grainlab_core PRIVATE -Wall -Wextra -Wpedantic)
+
+# Search paths the registry knows without being told.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
+  OUTPUT_VARIABLE GRAINLAB_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRAINLAB_GIT_REV)
+  set(GRAINLAB_GIT_REV unknown)
+endif()
+target_compile_definitions(grainlab_core PRIVATE
+  GRAINLAB_BUILD_PLUGIN_DIR="${GRAINLAB_PLUGIN_BUILD_DIR}"
+  GRAINLAB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${GRAINLAB_PLUGIN_INSTALL_DIR}"
+  GRAINLAB_GIT_REV="${GRAINLAB_GIT_REV}"
+  GRAINLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(grainlab_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+install(TARGETS grainlab_core EXPORT grainlabTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/grainlab DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,110 @@
+#pragma once
+// The plugin categories. Each interface takes whole batches (all contacts, all cells,
+// all particles), never one virtual call per item.
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "grainlab/contact_batch.hpp"
+#include "grainlab/params.hpp"
+#include "grainlab/recorder.hpp"
+#include "grainlab/state.hpp"
+
+namespace grainlab {
+
+class Component;
+
+// What a component receives once, after construction.
+struct Setup {
+  std::string id;              // the component's id in the graph
+  std::string pointer;         // its JSON pointer, e.g. /components/3
+  Params params;               // resolved (defaults filled, overrides applied)
+  SimState* state = nullptr;
+  // The component referenced under `role` in its "uses" map (nullptr if not given).
+  std::function<Component*(const std::string& role)> use;
+  std::function<void(const std::string&)> log;  // one line to the run log
+};
+
+class Component {
+ public:
+  virtual ~Component() = default;
+  virtual void setup(Setup&) {}
+  virtual void stage_begin(SimState&) {}
+  virtual void stage_end(SimState&) {}
+  // Checkpoint of internal state (servo integrators, sink counters...).
+  virtual json save() const { return json::object(); }
+  virtual void load(const json&) {}
+};
+
+// ---- contact -------------------------------------------------------------------------
+struct HistoryDecl {
+  std::string name;  // e.g. "dt_x" (tangential spring), "mr_x" (rolling spring moment)
+};
+
+struct TimeStepEstimate {
+  std::string name;  // "Rayleigh", "Hertz"
+  double dt = 0;     // critical time step (s)
+};
+
+class ContactModel : public Component {
+ public:
+  // Per-pair history columns this model keeps (framework-owned storage).
+  virtual std::vector<HistoryDecl> history() const { return {}; }
+  // Materials changed (setup or a stage's overrides): rebuild pair tables.
+  virtual void materials_changed(const Materials&, const Walls&) {}
+  // Accumulates into the batch outputs. Models compose in graph order: a rolling model
+  // reads fn and kn written by the normal model before it.
+  virtual void compute(ContactBatch& batch, std::size_t history_base) = 0;
+  // Critical time steps for the scene, used by the framework's time-step guard.
+  virtual std::vector<TimeStepEstimate> critical_time_steps(const SimState&) const { return {}; }
+};
+
+// ---- drag ----------------------------------------------------------------------------
+// Inputs per item (cell or particle): fluid fraction a_f, particle diameter d_p, slip speed
+// |u_f - v_p|. Output: the interphase momentum exchange coefficient beta (kg/m^3/s),
+// such that the force per unit volume is beta (u_f - v_p).
+struct DragInput {
+  std::span<const double> a_f, d_p, slip;
+  double rho_f = 0, mu_f = 0;
+};
+class DragLaw : public Component {
+ public:
+  virtual void beta(const DragInput& in, std::span<double> beta) const = 0;
+};
+
+// ---- fluid ---------------------------------------------------------------------------
+class FluidSolver : public Component, public PorePressureSource {
+ public:
+  // Advances the fluid over dt (a coupling interval) and adds fluid forces to particles.
+  virtual void advance(SimState& s, double dt) = 0;
+  // Critical fluid time step (CFL or similar); +inf if unconditionally stable.
+  virtual double max_time_step(const SimState&) const;
+};
+
+// ---- servo ---------------------------------------------------------------------------
+class Servo : public Component {
+ public:
+  // Sets wall speeds (and may publish metrics) from the stresses it reads. Called every
+  // step while its stage is active.
+  virtual void control(SimState& s, const StressReader& stress) = 0;
+};
+
+// ---- sink ----------------------------------------------------------------------------
+class Sink : public Component {
+ public:
+  // Reads the state and writes records. Called at its interval and at stage ends.
+  virtual void observe(const SimState& s, Recorder& out) = 0;
+  // Cheap metrics for end conditions may be published every step instead.
+  virtual void every_step(SimState&) {}
+};
+
+// ---- generator -----------------------------------------------------------------------
+class Generator : public Component {
+ public:
+  // Adds particles (and may set walls) to the state.
+  virtual void generate(SimState& s) = 0;
+};
+
+}  // namespace grainlab

@@ -1,0 +1,67 @@
+#pragma once
+// The DEM engine: linked cells + Verlet list with a skin, contact history kept per pair
+// across rebuilds and spatial reordering, velocity Verlet for translation and rotation
+// (as LIGGGHTS' nve/sphere), batched contact models, deterministic force gather.
+// Results do not depend on the thread count: every reduction has a fixed order.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "grainlab/component.hpp"
+#include "grainlab/state.hpp"
+
+namespace grainlab {
+
+struct EngineOptions {
+  double skin = 0;                    // m; 0: 0.1 x smallest diameter
+  int sort_every = 10;                // rebuilds between spatial sorts (0 = never)
+  double max_overlap_fraction = 0.1;  // of the smaller radius: above it the run stops
+  double escape_margin = 0;           // m beyond the bounding walls a particle may go (0: 2 d_max)
+};
+
+struct EngineStats {
+  std::int64_t rebuilds = 0;
+  std::int64_t sorts = 0;
+  std::size_t pairs = 0;        // candidate pairs in the Verlet list
+  std::size_t contacts = 0;     // touching particle-particle pairs, last step
+  std::size_t wall_contacts = 0;
+};
+
+class DemEngine {
+ public:
+  DemEngine(SimState& s, EngineOptions opt);
+  ~DemEngine();
+  // The contact models in composition order; allocates their history columns.
+  // May be called again (a new stage): history of columns kept by name survives.
+  void set_contact_models(std::vector<ContactModel*> models);
+  const std::vector<ContactModel*>& contact_models() const;
+
+  // One full step without fluid: initial_integrate, neighbours, forces, final_integrate.
+  void step();
+  // The phases, for a scheduler that couples a fluid in between.
+  void initial_integrate();        // v += dt/2 a; x += dt v; walls move; clocks advance
+  void update_neighbours();        // rebuild when a particle or wall moved > skin/2
+  void compute_forces();           // zero, gravity, contacts (batched), gather to particles/walls
+  void final_integrate();          // v += dt/2 a
+  // Forces at the current state without advancing history (batch dt = 0), as LAMMPS'
+  // setup does: at a run's or stage's start, so the first half-kick has its forces.
+  void setup_forces();
+  // Stops the run (RunError with particle, step and value) on NaN, a particle leaving the
+  // domain or an overlap above the allowed fraction.
+  void check_health() const;
+  void force_rebuild();            // next update_neighbours rebuilds (e.g. after generation)
+
+  double kinetic_energy() const;   // translational + rotational
+  double max_overlap_fraction() const;
+  const EngineStats& stats() const;
+  double skin() const;
+
+  // Checkpoint: contact history keyed by particle ids (framework-owned columns).
+  json save_history() const;
+  void load_history(const json& j);
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace grainlab

@@ -1,0 +1,49 @@
+#pragma once
+// results.h5 writer: the Recorder sinks see, plus run metadata and particle snapshots
+// (with an XDMF companion for ParaView). Layout: docs/results.md.
+#include <memory>
+#include <string>
+
+#include "grainlab/params.hpp"
+#include "grainlab/recorder.hpp"
+
+namespace grainlab {
+
+struct SimState;
+
+class Hdf5Recorder : public Recorder {
+ public:
+  // Creates (truncates) <dir>/results.h5; `append` reopens an existing file (restart).
+  explicit Hdf5Recorder(const std::string& dir, bool append = false);
+  ~Hdf5Recorder() override;
+  void row(const std::string& group,
+           const std::vector<std::pair<std::string, double>>& values) override;
+  void array(const std::string& path, std::span<const double> data,
+             const std::vector<std::size_t>& shape) override;
+  void array_int(const std::string& path, std::span<const std::int64_t> data,
+                 const std::vector<std::size_t>& shape) override;
+  void attribute(const std::string& path, const std::string& key,
+                 const std::string& value) override;
+  void attribute(const std::string& path, const std::string& key, double value) override;
+  void flush() override;
+
+  // /meta: the resolved config (JSON text), grainlab version and git revision, plugins.
+  void write_metadata(const json& resolved_config, const json& plugins);
+  // /snapshots/<k>: particle positions, radii, velocities, ids (+ contact forces); also
+  // rewrites <dir>/snapshots.xdmf listing every snapshot as a time step.
+  void snapshot(const SimState& s, const std::string& label);
+  std::string path() const;
+
+  // Rows recorded so far in /series/<group> (in the file or buffered); 0 if absent.
+  std::size_t series_rows(const std::string& group);
+  // Drops the rows after the first `rows` of /series/<group>: a run resumed from a
+  // checkpoint rewrites what the interrupted run recorded after that checkpoint.
+  void truncate_series(const std::string& group, std::size_t rows);
+  // Number of snapshots in the file (the next snapshot gets this index).
+  std::size_t snapshot_count() const;
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace grainlab

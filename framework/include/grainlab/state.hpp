@@ -1,0 +1,80 @@
+#pragma once
+// The simulation state every component sees: particles, walls, materials, the last contact
+// batches, clocks, and the named scalar metrics that end conditions and sinks read.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "grainlab/contact_batch.hpp"
+#include "grainlab/params.hpp"
+#include "grainlab/particles.hpp"
+#include "grainlab/walls.hpp"
+
+namespace grainlab {
+
+// Named materials with their properties (E, nu, density, restitution, mu_s, ...), as given
+// in the graph; contact plugins read the keys they declare.
+struct Materials {
+  std::vector<std::string> names;
+  std::vector<json> props;
+  std::size_t size() const { return names.size(); }
+  int index(const std::string& name) const;  // -1 if absent
+  // Property `key` of material m; throws InputError naming /materials/<name>/<key>.
+  double get(std::size_t m, const std::string& key) const;
+  double get_or(std::size_t m, const std::string& key, double fallback) const;
+};
+
+// A source of pore pressure (a fluid component). u is the excess pore pressure, compression
+// positive, as the walls of a sealed cell feel it.
+class PorePressureSource {
+ public:
+  virtual ~PorePressureSource() = default;
+  virtual double pore_pressure() const = 0;
+};
+
+struct SimState {
+  Particles particles;
+  Walls walls;
+  Materials materials;
+  std::array<double, 3> gravity{0, 0, 0};
+
+  double time = 0;
+  double dt = 0;
+  std::int64_t step = 0;          // steps since the run began
+  std::int64_t stage_step = 0;    // steps since the current stage began
+  std::string stage;
+  double skin = 0;                // neighbour skin
+
+  // Last step's contact batches (read-only to sinks).
+  ContactBatch pp;  // particle-particle
+  ContactBatch pw;  // particle-wall
+
+  // Current pore pressure (nullptr: dry/drained, u = 0).
+  const PorePressureSource* fluid = nullptr;
+
+  // Named scalars published by components ("axial_strain", "p_eff", "I_uf", ...).
+  std::map<std::string, double> metrics;
+
+  double pore_pressure() const { return fluid ? fluid->pore_pressure() : 0.0; }
+  double metric(const std::string& k, double fallback = 0) const {
+    auto it = metrics.find(k);
+    return it == metrics.end() ? fallback : it->second;
+  }
+};
+
+// How a servo reads the stress it controls. Walls carry contact (effective) stress only; a
+// fluid's pore pressure u is added to get the total stress a cell pressure acts on.
+// A servo written against total() works unchanged when a fluid component appears.
+class StressReader {
+ public:
+  explicit StressReader(const SimState& s) : s_(s) {}
+  double effective(int axis) const { return s_.walls.contact_stress(axis); }
+  double pore_pressure() const { return s_.pore_pressure(); }
+  double total(int axis) const { return effective(axis) + pore_pressure(); }
+ private:
+  const SimState& s_;
+};
+
+}  // namespace grainlab

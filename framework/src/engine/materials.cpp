@@ -1,0 +1,35 @@
+#include <limits>
+
+#include "grainlab/component.hpp"
+#include "grainlab/errors.hpp"
+#include "grainlab/state.hpp"
+
+namespace grainlab {
+
+int Materials::index(const std::string& name) const {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == name) return static_cast<int>(k);
+  return -1;
+}
+
+double Materials::get(std::size_t m, const std::string& key) const {
+  if (m >= names.size()) throw InputError("/materials: no material with index " + std::to_string(m));
+  const json& p = props[m];
+  if (!p.contains(key) || !p.at(key).is_number())
+    throw InputError("/materials/" + names[m] + "/" + key +
+                     ": missing; this contact model needs it (a number)");
+  return p.at(key).get<double>();
+}
+
+double Materials::get_or(std::size_t m, const std::string& key, double fallback) const {
+  if (m >= names.size()) return fallback;
+  const json& p = props[m];
+  if (!p.contains(key) || !p.at(key).is_number()) return fallback;
+  return p.at(key).get<double>();
+}
+
+double FluidSolver::max_time_step(const SimState&) const {
+  return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace grainlab

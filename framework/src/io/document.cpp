@@ -1,0 +1,94 @@
+// Reading documents (JSON or XML by extension), writing JSON text, and --set overrides.
+#include <fstream>
+#include <sstream>
+
+#include "grainlab/errors.hpp"
+#include "grainlab/experiment.hpp"
+
+namespace grainlab {
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// Line and column (1-based) of a byte offset, for parse errors.
+std::string line_col(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
+  }
+  return std::to_string(line) + ":" + std::to_string(col);
+}
+
+}  // namespace
+
+json load_document(const std::string& path) {
+  std::string text = read_file(path);
+  if (ends_with(path, ".xml")) return xml_to_json(text, path);
+  if (!ends_with(path, ".json"))
+    throw InputError(path + ": unknown document type; expected a .json or .xml file");
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    // nlohmann reports the byte after the offending token; point at the token itself.
+    std::size_t at = e.byte > 0 ? e.byte - 1 : 0;
+    std::string what = e.what();
+    auto pos = what.find("syntax error");
+    throw InputError(path + ":" + line_col(text, at) + ": invalid JSON: " +
+                     (pos == std::string::npos ? what : what.substr(pos)));
+  }
+}
+
+std::string to_json_text(const json& doc) { return doc.dump(2) + "\n"; }
+
+void apply_override(json& doc, const std::string& assignment) {
+  const std::string where = "--set " + assignment;
+  auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(where + ": expected /json/pointer=value");
+  std::string ptr_text = assignment.substr(0, eq), value_text = assignment.substr(eq + 1);
+  json::json_pointer ptr;
+  try {
+    ptr = json::json_pointer(ptr_text);
+  } catch (const json::exception&) {
+    throw InputError(where + ": '" + ptr_text + "' is not a JSON pointer (it must start with '/')");
+  }
+  if (ptr.empty()) throw InputError(where + ": cannot replace the whole document");
+  json value;
+  try {
+    value = json::parse(value_text);  // 0.3, true, [1,2], {"a":1}, "quoted"
+  } catch (const json::parse_error&) {
+    value = value_text;  // anything else is a plain string: --set /experiment=run7
+  }
+  json::json_pointer parent = ptr.parent_pointer();
+  std::string last = ptr.back();
+  if (!doc.contains(parent))
+    throw InputError(where + ": " + parent.to_string() + " does not exist in the document");
+  json& p = doc[parent];
+  if (p.is_object()) {
+    p[last] = std::move(value);
+  } else if (p.is_array()) {
+    if (last == "-") { p.push_back(std::move(value)); return; }
+    std::size_t idx = 0;
+    bool numeric = !last.empty() && last.find_first_not_of("0123456789") == std::string::npos;
+    if (numeric) idx = std::stoul(last);
+    if (!numeric || idx >= p.size())
+      throw InputError(where + ": " + parent.to_string() + " is an array of " + std::to_string(p.size()) +
+                       " elements; '" + last + "' is not an index in it (use '-' to append)");
+    p[idx] = std::move(value);
+  } else {
+    throw InputError(where + ": " + parent.to_string() + " is a " + p.type_name() +
+                     ", not an object or array");
+  }
+}
+
+}  // namespace grainlab

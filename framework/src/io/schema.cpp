@@ -1,0 +1,148 @@
+// The experiment schema: the core layout of docs/experiment-graph.md plus, for every
+// registered plugin, its parameter declaration (if plugin == name then params match it).
+// Unknown keys are refused everywhere (additionalProperties: false).
+#include "grainlab/experiment.hpp"
+#include "grainlab/registry.hpp"
+#include "core_layout.hpp"
+
+namespace grainlab {
+namespace {
+
+json obj(json props, std::vector<std::string> required = {}) {
+  json s = {{"type", "object"}, {"properties", std::move(props)}, {"additionalProperties", false}};
+  if (!required.empty()) s["required"] = required;
+  return s;
+}
+json num(std::string doc) { return {{"type", "number"}, {"description", std::move(doc)}}; }
+json str(std::string doc) { return {{"type", "string"}, {"description", std::move(doc)}}; }
+json vec3(std::string doc) {
+  return {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3},
+          {"description", std::move(doc)}};
+}
+json with_default(json s, json d) {
+  s["default"] = std::move(d);
+  return s;
+}
+
+const char* kFaces[] = {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
+
+json walls_schema() {
+  json cuboid = obj({{"lo", vec3("lower corner (m)")},
+                     {"hi", vec3("upper corner (m)")},
+                     {"material", str("material of the six walls")},
+                     {"omit", {{"type", "array"}, {"items", {{"enum", kFaces}}}, {"uniqueItems", true},
+                               {"description", "faces without a wall"}}}},
+                    {"lo", "hi", "material"});
+  json plane = obj({{"name", str("wall name")},
+                    {"point", vec3("a point of the plane (m)")},
+                    {"normal", vec3("normal, pointing into the domain")},
+                    {"material", str("material name")}},
+                   {"name", "point", "normal", "material"});
+  return obj({{"cuboid", cuboid}, {"planes", {{"type", "array"}, {"items", plane}}}});
+}
+
+json dem_schema() {
+  json dt = num("time step (s)");
+  dt["exclusiveMinimum"] = 0;
+  json props = {{"dt", dt}};
+  for (auto& d : dem_defaults()) {
+    json s = {{"description", d.doc}, {"default", d.value}};
+    if (d.value.is_boolean()) s["type"] = "boolean";
+    else if (d.value.is_number_integer()) s["type"] = "integer", s["minimum"] = 0;
+    else s["type"] = "number", s["minimum"] = 0;
+    props[d.key] = s;
+  }
+  props["dt_safety"]["exclusiveMinimum"] = 0;
+  props["dt_safety"].erase("minimum");
+  props["max_overlap_fraction"]["exclusiveMinimum"] = 0;
+  props["max_overlap_fraction"].erase("minimum");
+  return obj(props, {"dt"});
+}
+
+json condition_schema() {
+  // Exactly one kind; the readable message for a wrong mix comes from the validator.
+  json cond = obj({{"steps", {{"type", "integer"}, {"minimum", 0}, {"description", "stage steps"}}},
+                   {"time", {{"type", "number"}, {"minimum", 0}, {"description", "stage time (s)"}}},
+                   {"metric", str("name of a published metric")},
+                   {"above", num("ends when the metric is >= this")},
+                   {"below", num("ends when the metric is <= this")},
+                   {"min_steps", {{"type", "integer"}, {"minimum", 0},
+                                  {"description", "the metric is not checked before this many stage steps"}}},
+                   {"any", {{"type", "array"}, {"items", {{"$ref", "#/definitions/condition"}}}, {"minItems", 1}}},
+                   {"all", {{"type", "array"}, {"items", {{"$ref", "#/definitions/condition"}}}, {"minItems", 1}}}});
+  json kinds = json::array();
+  for (auto k : {"steps", "time", "metric", "any", "all"}) kinds.push_back({{"required", {k}}});
+  cond["oneOf"] = kinds;
+  cond["dependencies"] = {{"metric", {{"oneOf", {{{"required", {"above"}}}, {{"required", {"below"}}}}}}},
+                          {"above", {"metric"}},
+                          {"below", {"metric"}},
+                          {"min_steps", {"metric"}}};
+  return cond;
+}
+
+json component_schema(const Registry& reg) {
+  json names = json::array();
+  for (auto* p : reg.all()) names.push_back(p->info.name);
+  json every = obj({{"steps", {{"type", "integer"}, {"minimum", 1}}},
+                    {"time", {{"type", "number"}, {"exclusiveMinimum", 0}}},
+                    {"metric", str("metric whose change triggers an observation")},
+                    {"delta", {{"type", "number"}, {"exclusiveMinimum", 0}}}});
+  every["oneOf"] = {{{"required", {"steps"}}}, {{"required", {"time"}}}, {{"required", {"metric", "delta"}}}};
+  every["dependencies"] = {{"metric", {"delta"}}, {"delta", {"metric"}}};
+  json c = obj({{"id", {{"type", "string"}, {"minLength", 1}, {"description", "unique id"}}},
+                {"plugin", {{"type", "string"}, {"enum", names}, {"description", "category/name"}}},
+                {"params", with_default({{"type", "object"}}, json::object())},
+                {"uses", {{"type", "object"}, {"additionalProperties", {{"type", "string"}}},
+                          {"description", "role -> id of another component"}}},
+                {"every", every}},
+               {"id", "plugin"});
+  json per_plugin = json::array();
+  for (auto* p : reg.all())
+    per_plugin.push_back({{"if", {{"properties", {{"plugin", {{"const", p->info.name}}}}}, {"required", {"plugin"}}}},
+                          {"then", {{"properties", {{"params", params_schema(p->info.params)}}}}}});
+  if (!per_plugin.empty()) c["allOf"] = per_plugin;
+  return c;
+}
+
+json stage_schema() {
+  json props_override = {{"type", "object"},
+                         {"additionalProperties", {{"type", "object"}, {"additionalProperties", {{"type", "number"}}}}},
+                         {"description", "material -> property -> value during this stage"}};
+  return obj({{"name", {{"type", "string"}, {"minLength", 1}}},
+              {"components", {{"type", "array"}, {"items", {{"type", "string"}}}, {"uniqueItems", true},
+                              {"description", "ids of the components active in this stage"}}},
+              {"until", {{"$ref", "#/definitions/condition"}}},
+              {"max_steps", {{"type", "integer"}, {"minimum", 1}}},
+              {"on_max_steps", with_default({{"enum", {"fail", "continue"}}}, "fail")},
+              {"materials", props_override}},
+             {"name", "components", "until"});
+}
+
+}  // namespace
+
+json experiment_schema(const Registry& reg) {
+  json material = {{"type", "object"}, {"additionalProperties", {{"type", "number"}}},
+                   {"description", "property -> value (E, nu, density, restitution, mu_s, ...)"}};
+  json outputs = obj({{"snapshots_every_steps", with_default({{"type", "integer"}, {"minimum", 0}}, 0)},
+                      {"checkpoint", with_default({{"type", "boolean"}}, true)},
+                      {"flush_every_steps", {{"type", "integer"}, {"minimum", 1}}}});
+  json top = obj({{"experiment", {{"type", "string"}, {"minLength", 1}, {"description", "name of the run"}}},
+                  {"description", str("free text")},
+                  {"materials", {{"type", "object"}, {"additionalProperties", material}, {"minProperties", 1}}},
+                  {"walls", walls_schema()},
+                  {"gravity", with_default(vec3("m/s^2"), json::array({0, 0, 0}))},
+                  {"dem", dem_schema()},
+                  {"components", {{"type", "array"}, {"items", component_schema(reg)}}},
+                  {"stages", {{"type", "array"}, {"items", stage_schema()}, {"minItems", 1}}},
+                  {"outputs", with_default(outputs, json::object())}},
+                 {"experiment", "materials", "dem", "components", "stages"});
+  json schema = {{"$schema", "http://json-schema.org/draft-07/schema#"},
+                 {"title", "grainlab experiment graph"},
+                 {"description", "Generated by `grainlab schema` from the core layout and the plugins' "
+                                 "parameter declarations; see docs/experiment-graph.md."},
+                 {"definitions", {{"condition", condition_schema()}}}};
+  schema.update(top);
+  return schema;
+}
+
+}  // namespace grainlab

@@ -1,0 +1,200 @@
+// The plugin registry: finds libgrainlab_*.so files, checks the ABI version before any C++
+// type crosses the boundary, then reads each library's PluginInfo.
+#include "grainlab/registry.hpp"
+
+#include <algorithm>
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+#include <boost/filesystem.hpp>
+#include <cstdlib>
+#include <mutex>
+
+#include "grainlab/errors.hpp"
+
+namespace fs = boost::filesystem;
+
+namespace grainlab {
+namespace {
+
+std::string list_or_none(const std::vector<std::string>& v) {
+  std::string s;
+  for (auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s.empty() ? "(none)" : s;
+}
+
+std::string categories_text() { return list_or_none(Registry::categories()); }
+
+bool known_category(const std::string& c) {
+  auto& cs = Registry::categories();
+  return std::find(cs.begin(), cs.end(), c) != cs.end();
+}
+
+// "category/name" with a known category; returns "" when fine, else the problem.
+std::string name_problem(const std::string& name) {
+  auto slash = name.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == name.size() ||
+      name.find('/', slash + 1) != std::string::npos)
+    return "plugin name '" + name + "' is not of the form 'category/name' (categories: " +
+           categories_text() + ")";
+  std::string cat = name.substr(0, slash);
+  if (!known_category(cat))
+    return "plugin name '" + name + "' has an unknown category '" + cat + "' (categories: " +
+           categories_text() + ")";
+  return "";
+}
+
+bool is_plugin_file(const fs::path& p) {
+  std::string f = p.filename().string();
+  return f.size() > 13 && f.rfind("libgrainlab_", 0) == 0 && p.extension() == ".so";
+}
+
+LoadedPlugin open_plugin(const std::string& path) {
+  fs::path abs = fs::absolute(path);
+  auto lib = std::make_shared<boost::dll::shared_library>();
+  try {
+    lib->load(abs, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    throw PluginError("cannot load plugin library " + abs.string() + ": " + e.what());
+  }
+  // The ABI number first: it is a plain int, safe to read whatever the library was built with.
+  if (!lib->has("grainlab_abi"))
+    throw PluginError("plugin library " + abs.string() +
+                      " lacks the symbol 'grainlab_abi' (is GRAINLAB_PLUGIN(...) in its source?)");
+  int abi = lib->get<const int>("grainlab_abi");
+  if (abi != kAbiVersion)
+    throw PluginError("plugin library " + abs.string() + " was built for grainlab ABI " +
+                      std::to_string(abi) + " but this grainlab has ABI " + std::to_string(kAbiVersion) +
+                      "; rebuild the plugin against this grainlab");
+  if (!lib->has("grainlab_plugin"))
+    throw PluginError("plugin library " + abs.string() +
+                      " lacks the symbol 'grainlab_plugin' (is GRAINLAB_PLUGIN(...) in its source?)");
+  LoadedPlugin lp;
+  try {
+    lp.info = lib->get_alias<PluginInfo()>("grainlab_plugin")();
+  } catch (const std::exception& e) {
+    throw PluginError("plugin library " + abs.string() + " failed to describe itself: " + e.what());
+  }
+  if (auto problem = name_problem(lp.info.name); !problem.empty())
+    throw PluginError("plugin library " + abs.string() + ": " + problem);
+  lp.info.category = lp.info.name.substr(0, lp.info.name.find('/'));
+  if (!lp.info.create)
+    throw PluginError("plugin library " + abs.string() + " (" + lp.info.name + ") has no factory");
+  lp.library = abs.string();
+  lp.lib = std::move(lib);
+  return lp;
+}
+
+void add_unique(std::vector<LoadedPlugin>& plugins, LoadedPlugin lp) {
+  for (auto& p : plugins)
+    if (p.info.name == lp.info.name)
+      throw PluginError("two plugins are named '" + lp.info.name + "': " + p.library + " and " + lp.library +
+                        "; remove one of them");
+  plugins.push_back(std::move(lp));
+}
+
+}  // namespace
+
+const std::vector<std::string>& Registry::categories() {
+  static const std::vector<std::string> c = {"contact", "drag", "fluid", "servo", "sink", "generator"};
+  return c;
+}
+
+std::vector<std::string> Registry::default_search_paths() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("GRAINLAB_PLUGIN_PATH")) {
+    std::string s = env;
+    std::size_t start = 0;
+    while (start <= s.size()) {
+      std::size_t end = s.find(':', start);
+      if (end == std::string::npos) end = s.size();
+      if (end > start) dirs.push_back(s.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  dirs.push_back(GRAINLAB_BUILD_PLUGIN_DIR);
+  dirs.push_back(GRAINLAB_INSTALL_PLUGIN_DIR);
+  boost::system::error_code ec;
+  auto exe = boost::dll::program_location(ec);
+  if (!ec) dirs.push_back((exe.parent_path().parent_path() / "lib" / "grainlab" / "plugins").string());
+  return dirs;
+}
+
+void Registry::scan(const std::vector<std::string>& dirs) {
+  // The same directory reached twice (env and build tree) is read once. A name found in an
+  // earlier directory shadows the same name in a later one, like PATH: an installed copy
+  // of the build tree's plugins is not a conflict. Two files with one name in the same
+  // directory are.
+  std::vector<fs::path> seen;
+  for (auto& d : dirs) {
+    boost::system::error_code ec;
+    fs::path dir = fs::canonical(d, ec);
+    if (ec || !fs::is_directory(dir)) continue;
+    if (std::find(seen.begin(), seen.end(), dir) != seen.end()) continue;
+    seen.push_back(dir);
+    std::vector<fs::path> files;
+    for (auto& e : fs::directory_iterator(dir))
+      if (is_plugin_file(e.path()) && fs::is_regular_file(e.path())) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    std::vector<std::string> from_earlier_dirs;
+    for (auto& p : plugins_) from_earlier_dirs.push_back(p.info.name);
+    for (auto& f : files) {
+      LoadedPlugin lp = open_plugin(f.string());
+      if (std::find(from_earlier_dirs.begin(), from_earlier_dirs.end(), lp.info.name) !=
+          from_earlier_dirs.end())
+        continue;  // shadowed
+      add_unique(plugins_, std::move(lp));
+    }
+  }
+}
+
+void Registry::load_library(const std::string& path) { add_unique(plugins_, open_plugin(path)); }
+
+bool Registry::has(const std::string& name) const {
+  for (auto& p : plugins_)
+    if (p.info.name == name) return true;
+  return false;
+}
+
+const LoadedPlugin& Registry::get(const std::string& name) const {
+  for (auto& p : plugins_)
+    if (p.info.name == name) return p;
+  if (auto problem = name_problem(name); !problem.empty()) throw PluginError(problem);
+  std::string cat = name.substr(0, name.find('/'));
+  std::vector<std::string> known;
+  for (auto* p : category(cat)) known.push_back(p->info.name);
+  throw PluginError("unknown plugin '" + name + "'; known " + cat + " plugins: " + list_or_none(known));
+}
+
+std::vector<const LoadedPlugin*> Registry::all() const {
+  std::vector<const LoadedPlugin*> out;
+  for (auto& p : plugins_) out.push_back(&p);
+  std::sort(out.begin(), out.end(), [](auto* a, auto* b) { return a->info.name < b->info.name; });
+  return out;
+}
+
+std::vector<const LoadedPlugin*> Registry::category(const std::string& c) const {
+  std::vector<const LoadedPlugin*> out;
+  for (auto* p : all())
+    if (p->info.category == c) out.push_back(p);
+  return out;
+}
+
+std::unique_ptr<Component> Registry::create(const std::string& name) const {
+  auto c = get(name).info.create();
+  if (!c) throw PluginError("plugin '" + name + "' (" + get(name).library + ") returned no component");
+  return c;
+}
+
+Registry& default_registry() {
+  static Registry reg;
+  static std::once_flag once;
+  // A failed scan throws out of call_once and is retried on the next call.
+  std::call_once(once, [] {
+    Registry r;
+    r.scan(Registry::default_search_paths());
+    reg = std::move(r);
+  });
+  return reg;
+}
+
+}  // namespace grainlab

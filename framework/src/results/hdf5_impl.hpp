@@ -1,0 +1,62 @@
+#pragma once
+// Hdf5Recorder's private state, shared by the series/array/metadata code
+// (hdf5_recorder.cpp) and the snapshot code (hdf5_snapshot.cpp).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "grainlab/hdf5_recorder.hpp"
+#include "hdf5_util.hpp"
+
+namespace grainlab {
+
+// Rows are buffered and written in blocks of this many (also the dataset chunk length):
+// one HDF5 write per block instead of one per row.
+inline constexpr std::size_t kSeriesChunkRows = 256;
+
+// One time-series group /series/<name>: one extendable float64 dataset per column.
+struct SeriesBuffer {
+  std::string name;                  // group name below /series
+  std::vector<std::string> columns;  // fixed by the first row
+  std::vector<h5::Handle> datasets;  // open, one per column
+  std::vector<double> pending;       // buffered rows, row-major (rows x columns)
+  hsize_t written = 0;               // rows already in the file
+  std::size_t pending_rows() const { return columns.empty() ? 0 : pending.size() / columns.size(); }
+};
+
+// What the XDMF index needs to know about one snapshot.
+struct SnapshotRecord {
+  std::string group;  // "00003"
+  double time = 0;
+  std::string label;
+  std::size_t particles = 0;
+  std::size_t contacts = 0;
+};
+
+// Rewrites <dir>/snapshots.xdmf (atomically: temp file + rename) listing every snapshot.
+void write_snapshots_xdmf(const std::string& dir, const std::string& h5_name,
+                          const std::vector<SnapshotRecord>& snapshots);
+
+struct Hdf5Recorder::Impl {
+  std::string dir;
+  std::string file_path;
+  h5::Handle file;  // declared first: destroyed after every dataset below
+  std::map<std::string, SeriesBuffer> series;
+  std::vector<SnapshotRecord> snapshots;  // complete snapshots, in index order
+  std::size_t next_snapshot = 0;           // index of the next one
+
+  // The series for `group`, created on its first row (or reopened from an appended file).
+  SeriesBuffer& series_for(const std::string& group,
+                           const std::vector<std::pair<std::string, double>>& values);
+  // Reopens /series/<group> of an existing file; nullptr when the file has no such group.
+  SeriesBuffer* reopen_series(const std::string& group);
+  void write_pending(SeriesBuffer& s);
+  // Buffers to the file, then H5Fflush: the on-disk file is consistent afterwards.
+  void sync();
+  // H5Fflush only: metadata of arrays/attributes just written reaches the file.
+  void flush_file();
+  void load_snapshot_records();
+};
+
+}  // namespace grainlab

@@ -1,0 +1,117 @@
+// snapshots.xdmf: an XDMF 3 temporal collection over /snapshots in results.h5, so ParaView
+// (Xdmf3 reader) shows particles as points and touching contacts as lines (force chains).
+#include <pugixml.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "grainlab/errors.hpp"
+#include "hdf5_impl.hpp"
+
+namespace grainlab {
+
+namespace {
+
+std::string fmt_double(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// <DataItem Format="HDF" ...>results.h5:/path</DataItem>
+void data_item(pugi::xml_node parent, const std::string& dims, bool integer,
+               const std::string& h5_name, const std::string& path) {
+  auto d = parent.append_child("DataItem");
+  d.append_attribute("Dimensions") = dims.c_str();
+  d.append_attribute("NumberType") = integer ? "Int" : "Float";
+  d.append_attribute("Precision") = "8";
+  d.append_attribute("Format") = "HDF";
+  d.text().set((h5_name + ":" + path).c_str());
+}
+
+void attribute(pugi::xml_node grid, const char* name, const char* type, const char* center,
+               const std::string& dims, bool integer, const std::string& h5_name,
+               const std::string& path) {
+  auto a = grid.append_child("Attribute");
+  a.append_attribute("Name") = name;
+  a.append_attribute("AttributeType") = type;
+  a.append_attribute("Center") = center;
+  data_item(a, dims, integer, h5_name, path);
+}
+
+void geometry(pugi::xml_node grid, const std::string& n3, const std::string& h5_name,
+              const std::string& base) {
+  auto g = grid.append_child("Geometry");
+  g.append_attribute("GeometryType") = "XYZ";
+  data_item(g, n3, false, h5_name, base + "/position");
+}
+
+}  // namespace
+
+void write_snapshots_xdmf(const std::string& dir, const std::string& h5_name,
+                          const std::vector<SnapshotRecord>& snapshots) {
+  pugi::xml_document doc;
+  auto decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  auto root = doc.append_child("Xdmf");
+  root.append_attribute("Version") = "3.0";
+  root.append_attribute("xmlns:xi") = "http://www.w3.org/2001/XInclude";
+  auto series = root.append_child("Domain").append_child("Grid");
+  series.append_attribute("Name") = "snapshots";
+  series.append_attribute("GridType") = "Collection";
+  series.append_attribute("CollectionType") = "Temporal";
+
+  for (const auto& s : snapshots) {
+    const std::string base = "/snapshots/" + s.group;
+    const std::string n = std::to_string(s.particles), n3 = n + " 3";
+    auto step = series.append_child("Grid");
+    step.append_attribute("Name") = (s.group + (s.label.empty() ? "" : " " + s.label)).c_str();
+    step.append_attribute("GridType") = "Collection";
+    step.append_attribute("CollectionType") = "Spatial";
+    step.append_child("Time").append_attribute("Value") = fmt_double(s.time).c_str();
+    if (s.particles == 0) continue;  // nothing to draw; the time step stays listed
+
+    auto pg = step.append_child("Grid");
+    pg.append_attribute("Name") = "particles";
+    pg.append_attribute("GridType") = "Uniform";
+    auto pt = pg.append_child("Topology");
+    pt.append_attribute("TopologyType") = "Polyvertex";
+    pt.append_attribute("NumberOfElements") = n.c_str();
+    pt.append_attribute("NodesPerElement") = "1";
+    data_item(pt, n, true, h5_name, base + "/xdmf_vertices");
+    geometry(pg, n3, h5_name, base);
+    attribute(pg, "id", "Scalar", "Node", n, true, h5_name, base + "/id");
+    attribute(pg, "radius", "Scalar", "Node", n, false, h5_name, base + "/radius");
+    attribute(pg, "velocity", "Vector", "Node", n3, false, h5_name, base + "/velocity");
+    attribute(pg, "omega", "Vector", "Node", n3, false, h5_name, base + "/omega");
+    attribute(pg, "force", "Vector", "Node", n3, false, h5_name, base + "/force");
+    attribute(pg, "force_magnitude", "Scalar", "Node", n, false, h5_name,
+              base + "/force_magnitude");
+
+    if (s.contacts == 0) continue;
+    // Contacts as 2-node lines between the particle centres, on the same points.
+    const std::string m = std::to_string(s.contacts);
+    auto cg = step.append_child("Grid");
+    cg.append_attribute("Name") = "contacts";
+    cg.append_attribute("GridType") = "Uniform";
+    auto ct = cg.append_child("Topology");
+    ct.append_attribute("TopologyType") = "Polyline";
+    ct.append_attribute("NumberOfElements") = m.c_str();
+    ct.append_attribute("NodesPerElement") = "2";
+    data_item(ct, m + " 2", true, h5_name, base + "/contacts/nodes");
+    geometry(cg, n3, h5_name, base);
+    attribute(cg, "fn", "Scalar", "Cell", m, false, h5_name, base + "/contacts/fn");
+    attribute(cg, "force", "Vector", "Cell", m + " 3", false, h5_name, base + "/contacts/force");
+  }
+
+  namespace fs = std::filesystem;
+  const fs::path target = fs::path(dir) / "snapshots.xdmf";
+  const fs::path tmp = fs::path(dir) / "snapshots.xdmf.tmp";
+  if (!doc.save_file(tmp.c_str(), "  ", pugi::format_default, pugi::encoding_utf8))
+    throw RunError("cannot write " + tmp.string());
+  std::error_code ec;
+  fs::rename(tmp, target, ec);  // atomic: a reader never sees half a file
+  if (ec) throw RunError("cannot write " + target.string() + ": " + ec.message());
+}
+
+}  // namespace grainlab

@@ -1,0 +1,23 @@
+#pragma once
+// Checkpoints: the whole state at a stage end (or on request), CBOR-encoded, written
+// atomically. Resuming rebuilds the scene from the graph stored inside, then this state.
+#include <string>
+
+#include "grainlab/params.hpp"
+#include "grainlab/state.hpp"
+
+namespace grainlab::detail {
+
+struct Checkpoint {
+  const SimState* state = nullptr;
+  std::size_t next_stage = 0;  // the stage a resumed run starts with
+  json history;                // DemEngine::save_history()
+  json components;             // id -> Component::save()
+  json config;                 // the resolved experiment
+};
+
+void write_checkpoint(const std::string& path, const Checkpoint& c);
+json read_checkpoint(const std::string& path);
+void restore_state(const json& checkpoint, SimState& s);
+
+}  // namespace grainlab::detail

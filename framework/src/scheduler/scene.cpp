@@ -1,0 +1,102 @@
+#include "scene.hpp"
+
+#include <cmath>
+
+#include "grainlab/errors.hpp"
+
+namespace grainlab::detail {
+
+static std::array<double, 3> vec3(const json& v, const std::string& ptr) {
+  if (!v.is_array() || v.size() != 3)
+    throw InputError(ptr + ": expected an array of 3 numbers [x, y, z]");
+  return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+}
+
+static std::uint16_t material_index(const SimState& s, const json& node, const std::string& ptr) {
+  const std::string name = node.get<std::string>();
+  const int m = s.materials.index(name);
+  if (m < 0) throw InputError(ptr + ": unknown material '" + name + "'; define it under /materials");
+  return static_cast<std::uint16_t>(m);
+}
+
+void apply_materials(const json& doc, const json* overrides, SimState& s) {
+  s.materials.names.clear();
+  s.materials.props.clear();
+  for (const auto& [name, props] : doc.at("materials").items()) {
+    s.materials.names.push_back(name);
+    json p = props;
+    if (overrides && overrides->contains(name))
+      for (const auto& [k, v] : overrides->at(name).items()) p[k] = v;
+    s.materials.props.push_back(p);
+  }
+  if (overrides)
+    for (const auto& [name, _] : overrides->items())
+      if (s.materials.index(name) < 0)
+        throw InputError("/stages: material override for unknown material '" + name + "'");
+}
+
+void build_scene(const json& doc, SimState& s) {
+  apply_materials(doc, nullptr, s);
+  if (doc.contains("gravity")) s.gravity = vec3(doc.at("gravity"), "/gravity");
+  const json& dem = doc.at("dem");
+  s.dt = dem.at("dt").get<double>();
+  if (!(s.dt > 0)) throw InputError("/dem/dt: must be > 0");
+
+  s.walls = Walls{};
+  if (!doc.contains("walls")) return;
+  const json& w = doc.at("walls");
+  if (w.contains("cuboid")) {
+    const json& c = w.at("cuboid");
+    const auto lo = vec3(c.at("lo"), "/walls/cuboid/lo");
+    const auto hi = vec3(c.at("hi"), "/walls/cuboid/hi");
+    const auto mat = material_index(s, c.at("material"), "/walls/cuboid/material");
+    std::vector<std::string> omit;
+    if (c.contains("omit")) omit = c.at("omit").get<std::vector<std::string>>();
+    const char* axes = "xyz";
+    s.walls.cell.present = omit.empty();
+    for (int a = 0; a < 3; ++a) {
+      if (!(hi[a] > lo[a]))
+        throw InputError(std::string("/walls/cuboid: hi must exceed lo on axis ") + axes[a]);
+      for (int side = 0; side < 2; ++side) {
+        const std::string name = std::string(1, axes[a]) + (side ? "_hi" : "_lo");
+        if (std::find(omit.begin(), omit.end(), name) != omit.end()) continue;
+        Wall wall;
+        wall.name = name;
+        wall.n = {0, 0, 0};
+        wall.n[a] = side ? -1.0 : 1.0;
+        wall.offset = side ? -hi[a] : lo[a];
+        wall.material = mat;
+        s.walls.cell.index[a][side] = static_cast<int>(s.walls.list.size());
+        s.walls.list.push_back(wall);
+      }
+    }
+  }
+  if (w.contains("planes")) {
+    const json& ps = w.at("planes");
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      const std::string ptr = "/walls/planes/" + std::to_string(k);
+      Wall wall;
+      wall.name = ps[k].value("name", "plane" + std::to_string(k));
+      auto n = vec3(ps[k].at("normal"), ptr + "/normal");
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (!(len > 0)) throw InputError(ptr + "/normal: must not be zero");
+      for (auto& c : n) c /= len;
+      const auto p = vec3(ps[k].at("point"), ptr + "/point");
+      wall.n = n;
+      wall.offset = n[0] * p[0] + n[1] * p[1] + n[2] * p[2];
+      wall.material = material_index(s, ps[k].at("material"), ptr + "/material");
+      s.walls.list.push_back(wall);
+    }
+  }
+}
+
+EngineOptions engine_options(const json& doc) {
+  const json& dem = doc.at("dem");
+  EngineOptions o;
+  o.skin = dem.value("skin", 0.0);
+  o.sort_every = dem.value("sort_every", 10);
+  o.max_overlap_fraction = dem.value("max_overlap_fraction", 0.1);
+  return o;
+}
+
+}  // namespace grainlab::detail

@@ -1,0 +1,14 @@
+#pragma once
+// Builds the framework-owned scene (materials, walls, gravity, time step) from the graph.
+#include "grainlab/dem_engine.hpp"
+#include "grainlab/params.hpp"
+#include "grainlab/state.hpp"
+
+namespace grainlab::detail {
+
+void build_scene(const json& doc, SimState& s);
+EngineOptions engine_options(const json& doc);
+// Applies a stage's material overrides on top of the graph's materials.
+void apply_materials(const json& doc, const json* overrides, SimState& s);
+
+}  // namespace grainlab::detail

@@ -1,0 +1,13 @@
+# Every plugins/<category>/<name>/CMakeLists.txt is one plugin; adding a folder adds it.
+file(GLOB plugin_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*/*)
+list(SORT plugin_dirs)
+foreach(dir ${plugin_dirs})
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+get_property(all_plugins GLOBAL PROPERTY GRAINLAB_PLUGIN_TARGETS)
+add_custom_target(grainlab_all_plugins)
+if(all_plugins)
+  add_dependencies(grainlab_all_plugins ${all_plugins})
+endif()

@@ -1,0 +1,130 @@
+// contact/epsd_rolling: kernel and tables. Equations in docs/contact-models.md.
+#include "epsd_rolling.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "../hertz_mindlin/pair_materials.hpp"
+#include "grainlab/errors.hpp"
+#include "grainlab/particles.hpp"
+
+namespace grainlab::contact {
+
+void EpsdRolling::setup(Setup& s) {
+  const std::string k = s.params.str("stiffness");
+  stiffness = k == "epsd3"         ? RollingStiffness::Epsd3
+              : k == "coefficient" ? RollingStiffness::Coefficient
+                                   : RollingStiffness::Epsd;
+  c_r = s.params.num("c_r");
+  if (stiffness == RollingStiffness::Coefficient && !(c_r > 0))
+    throw InputError(s.params.pointer() +
+                     "/c_r: must be > 0 when stiffness is \"coefficient\" (k_r = c_r k_n R*^2)");
+}
+
+std::vector<HistoryDecl> EpsdRolling::history() const {
+  return {{"mr_x"}, {"mr_y"}, {"mr_z"}};
+}
+
+void EpsdRolling::materials_changed(const Materials& m, const Walls&) {
+  const std::size_t n = m.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> mu(n), eta(n), beta(n, 0);
+  for (std::size_t a = 0; a < n; ++a) {
+    mu[a] = read_bounded(m, a, "mu_r", 0.0, inf);
+    eta[a] = read_bounded(m, a, "eta_r", 0.0, inf);
+    if (stiffness == RollingStiffness::Epsd3) beta[a] = read_bounded(m, a, "beta_r", 0.0, inf);
+  }
+  n_mat_ = n;
+  pairs_.assign(n * n, {});
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      EpsdPair& p = pairs_[a * n + b];
+      p.mu_r = geometric_mean(mu[a], mu[b]);
+      p.eta_r = geometric_mean(eta[a], eta[b]);
+      switch (stiffness) {
+        case RollingStiffness::Epsd: p.cr = 2.25 * p.mu_r * p.mu_r; break;
+        case RollingStiffness::Epsd3:
+          p.cr = geometric_mean(beta[a], beta[b]) * p.mu_r * p.mu_r;
+          break;
+        case RollingStiffness::Coefficient: p.cr = c_r; break;
+      }
+    }
+}
+
+void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
+  if (b.n == 0) return;
+  if (b.n_materials != n_mat_)
+    throw RunError("contact/epsd_rolling: batch has " + std::to_string(b.n_materials) +
+                   " materials, the model's tables " + std::to_string(n_mat_));
+  if (!b.particles) throw RunError("contact/epsd_rolling: the batch carries no particles");
+  const EpsdPair* tab = pairs_.data();
+  double* hx = b.history[base].data();
+  double* hy = b.history[base + 1].data();
+  double* hz = b.history[base + 2].data();
+  const std::uint32_t *I = b.i.data(), *J = b.j.data();
+  const std::uint16_t* pt = b.pair_type.data();
+  const double *nx = b.nx.data(), *ny = b.ny.data(), *nz = b.nz.data();
+  const double *ov = b.overlap.data(), *reff = b.reff.data();
+  const double *wx = b.wrx.data(), *wy = b.wry.data(), *wz = b.wrz.data();
+  const double *fn = b.fn.data(), *kn = b.kn.data();
+  double *mx = b.mx.data(), *my = b.my.data(), *mz = b.mz.data();
+  const double* mass = b.particles->mass.data();
+  const double* rad = b.particles->radius.data();
+  const double dt = b.dt;
+  const bool wall = b.wall;
+  const long n = static_cast<long>(b.n);
+  long bad = -1;  // a touching pair without a normal stiffness (config error)
+
+#pragma omp parallel for schedule(static) reduction(max : bad)
+  for (long k = 0; k < n; ++k) {
+    if (!(ov[k] > 0)) {
+      hx[k] = hy[k] = hz[k] = 0;
+      continue;
+    }
+    const double knk = kn[k];
+    if (!(knk > 0)) {
+      bad = k;
+      continue;
+    }
+    const EpsdPair& p = tab[pt[k]];
+    const double ex = nx[k], ey = ny[k], ez = nz[k];
+    const double R = reff[k];
+    const double kr = p.cr * knk * R * R;
+    // rolling velocity: the twist (along n) removed
+    const double wn = wx[k] * ex + wy[k] * ey + wz[k] * ez;
+    const double rx = wx[k] - wn * ex, ry = wy[k] - wn * ey, rz = wz[k] - wn * ez;
+    // incremental spring moment (LIGGGHTS sign: M on i is minus this), not rotated
+    double Mx = hx[k] + kr * dt * rx, My = hy[k] + kr * dt * ry, Mz = hz[k] + kr * dt * rz;
+    const double Mmag = std::sqrt(Mx * Mx + My * My + Mz * Mz);
+    const double Mmax = p.mu_r * R * std::fabs(fn[k]);
+    if (Mmag > Mmax) {  // full mobilisation: on the cap, no dashpot (f = 0)
+      const double f = Mmax / Mmag;
+      Mx *= f; My *= f; Mz *= f;
+      hx[k] = Mx; hy[k] = My; hz[k] = Mz;
+    } else {
+      hx[k] = Mx; hy[k] = My; hz[k] = Mz;
+      // C_r = 2 eta_r sqrt(I_r k_r), I_r from 1/I_r = sum 1/(1.4 m R^2)
+      const std::uint32_t i = I[k];
+      const double ai = 1.4 * mass[i] * rad[i] * rad[i];
+      double Ir = ai;
+      if (!wall) {
+        const std::uint32_t j = J[k];
+        const double aj = 1.4 * mass[j] * rad[j] * rad[j];
+        Ir = ai * aj / (ai + aj);
+      }
+      const double cr = 2.0 * p.eta_r * std::sqrt(Ir * kr);
+      Mx += cr * rx; My += cr * ry; Mz += cr * rz;
+    }
+    mx[k] -= Mx; my[k] -= My; mz[k] -= Mz;
+  }
+  if (bad >= 0)
+    throw RunError(std::string("contact/epsd_rolling: touching ") +
+                   (wall ? "particle-wall" : "particle-particle") + " pair " +
+                   std::to_string(bad) + " (particle " + std::to_string(I[bad]) +
+                   ") has normal stiffness kn = 0: the rolling model needs a normal contact "
+                   "model (e.g. contact/hertz_mindlin) before it in the stage's components");
+}
+
+}  // namespace grainlab::contact

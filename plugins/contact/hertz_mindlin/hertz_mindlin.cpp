@@ -1,0 +1,179 @@
+// contact/hertz_mindlin: the kernel and its tables. See hertz_mindlin.hpp and
+// docs/contact-models.md for the equations and the LIGGGHTS correspondence.
+#include "hertz_mindlin.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "grainlab/errors.hpp"
+#include "pair_materials.hpp"
+
+namespace grainlab::contact {
+
+void HertzMindlin::setup(Setup& s) {
+  limit_force = s.params.flag("limit_force");
+  tangential_damping = s.params.flag("tangential_damping");
+  rescale_history = s.params.str("history_rotation") == "project_rescale";
+  impact_speed_floor = s.params.num("impact_speed_floor");
+}
+
+std::vector<HistoryDecl> HertzMindlin::history() const {
+  return {{"dt_x"}, {"dt_y"}, {"dt_z"}};
+}
+
+void HertzMindlin::materials_changed(const Materials& m, const Walls&) {
+  const std::size_t n = m.size();
+  std::vector<Elastic> el(n);
+  std::vector<double> e(n), mu(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    el[a] = read_elastic(m, a);
+    e[a] = read_restitution(m, a);
+    mu[a] = read_bounded(m, a, "mu_s", 0.0, std::numeric_limits<double>::infinity());
+  }
+  const double c = -2.0 * std::sqrt(5.0 / 6.0);
+  n_mat_ = n;
+  pairs_.assign(n * n, {});
+  estar_.assign(n * n, 0);
+  E_.resize(n);
+  nu_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    E_[a] = el[a].E;
+    nu_[a] = el[a].nu;
+    for (std::size_t b = 0; b < n; ++b) {
+      const double Es = e_star(el[a], el[b]), Gs = g_star(el[a], el[b]);
+      const double beta = restitution_beta(geometric_mean(e[a], e[b]));
+      HertzPair& p = pairs_[a * n + b];
+      p.kn_coef = 4.0 / 3.0 * Es;
+      p.kt_coef = 8.0 * Gs;
+      p.gn_coef = c * beta * std::sqrt(2.0 * Es);
+      p.gt_coef = tangential_damping ? c * beta * std::sqrt(8.0 * Gs) : 0.0;
+      p.mu_s = geometric_mean(mu[a], mu[b]);
+      estar_[a * n + b] = Es;
+    }
+  }
+}
+
+void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
+  if (b.n == 0) return;
+  if (b.n_materials != n_mat_)
+    throw RunError("contact/hertz_mindlin: batch has " + std::to_string(b.n_materials) +
+                   " materials, the model's tables " + std::to_string(n_mat_) +
+                   " (materials_changed was not called after the materials changed)");
+  const HertzPair* tab = pairs_.data();
+  double* hx = b.history[base].data();
+  double* hy = b.history[base + 1].data();
+  double* hz = b.history[base + 2].data();
+  const std::uint16_t* pt = b.pair_type.data();
+  const double *nx = b.nx.data(), *ny = b.ny.data(), *nz = b.nz.data();
+  const double *ov = b.overlap.data(), *reff = b.reff.data(), *meff = b.meff.data();
+  const double *vx = b.vx.data(), *vy = b.vy.data(), *vz = b.vz.data();
+  double *fn = b.fn.data(), *ftx = b.ftx.data(), *fty = b.fty.data(), *ftz = b.ftz.data();
+  double* kno = b.kn.data();
+  const double dt = b.dt;
+  const bool limit = limit_force, rescale = rescale_history;
+  const long n = static_cast<long>(b.n);
+
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < n; ++k) {
+    const double d = ov[k];
+    if (!(d > 0)) {  // not touching: the spring is released
+      hx[k] = hy[k] = hz[k] = 0;
+      kno[k] = 0;
+      continue;
+    }
+    const HertzPair& p = tab[pt[k]];
+    const double ex = nx[k], ey = ny[k], ez = nz[k];
+    const double sq = std::sqrt(reff[k] * d);
+    const double damp = std::sqrt(sq * meff[k]);
+    const double knk = p.kn_coef * sq, ktk = p.kt_coef * sq;
+    const double gn = p.gn_coef * damp, gt = p.gt_coef * damp;
+
+    const double vn = vx[k] * ex + vy[k] * ey + vz[k] * ez;
+    double Fn = knk * d - gn * vn;
+    if (limit && Fn < 0) Fn = 0;
+    fn[k] += Fn;
+    kno[k] = knk;
+
+    const double vtx = vx[k] - vn * ex, vty = vy[k] - vn * ey, vtz = vz[k] - vn * ez;
+    double sx = hx[k], sy = hy[k], sz = hz[k];
+    if (rescale) {
+      // rotate the old spring into the current tangent plane keeping its length, then add
+      const double s2 = sx * sx + sy * sy + sz * sz;
+      const double r = sx * ex + sy * ey + sz * ez;
+      sx -= r * ex; sy -= r * ey; sz -= r * ez;
+      const double p2 = sx * sx + sy * sy + sz * sz;
+      if (p2 > 0) {
+        const double f = std::sqrt(s2 / p2);
+        sx *= f; sy *= f; sz *= f;
+      }
+      sx += vtx * dt; sy += vty * dt; sz += vtz * dt;
+    } else {
+      // LIGGGHTS: add the increment, then remove the normal component
+      sx += vtx * dt; sy += vty * dt; sz += vtz * dt;
+      const double r = sx * ex + sy * ey + sz * ez;
+      sx -= r * ex; sy -= r * ey; sz -= r * ez;
+    }
+    const double smag = std::sqrt(sx * sx + sy * sy + sz * sz);
+    double Ftx = -ktk * sx, Fty = -ktk * sy, Ftz = -ktk * sz;
+    const double Fel = ktk * smag, Ffric = p.mu_s * std::fabs(Fn);
+    if (Fel > Ffric) {  // sliding: on the Coulomb limit, spring truncated, no damping
+      if (smag != 0) {
+        const double ratio = Ffric / Fel;
+        Ftx *= ratio; Fty *= ratio; Ftz *= ratio;
+        sx = -Ftx / ktk; sy = -Fty / ktk; sz = -Ftz / ktk;
+      } else {
+        Ftx = Fty = Ftz = 0;
+      }
+    } else {
+      Ftx -= gt * vtx; Fty -= gt * vty; Ftz -= gt * vtz;
+    }
+    hx[k] = sx; hy[k] = sy; hz[k] = sz;
+    ftx[k] += Ftx; fty[k] += Fty; ftz[k] += Ftz;
+  }
+}
+
+// Rayleigh: the shear-wave time across the smallest sphere of each material in use.
+// Hertz: the duration 2.87 (m*^2/(R* E*^2 v))^(1/5) of the shortest expected impact, which
+// is two equal smallest spheres meeting head-on at twice the fastest particle speed (a
+// self pair has the smallest m*^2/R*), or a sphere hitting a wall at its speed plus the
+// fastest wall's; speeds below impact_speed_floor are raised to it (a scene at rest still
+// gets a finite estimate).
+std::vector<TimeStepEstimate> HertzMindlin::critical_time_steps(const SimState& s) const {
+  const Particles& P = s.particles;
+  if (P.size() == 0 || n_mat_ == 0) return {};
+  double vmax2 = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    vmax2 = std::max(vmax2, P.vx[i] * P.vx[i] + P.vy[i] * P.vy[i] + P.vz[i] * P.vz[i]);
+  double wall_speed = 0;
+  for (const Wall& w : s.walls.list) wall_speed = std::max(wall_speed, std::fabs(w.speed));
+  const double vmax = std::sqrt(vmax2);
+  const double v_pp = std::max(2 * vmax, impact_speed_floor);
+  const double v_pw = std::max(vmax + wall_speed, impact_speed_floor);
+
+  double t_ray = std::numeric_limits<double>::infinity(), t_hertz = t_ray;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const std::size_t a = P.material[i];
+    if (a >= n_mat_)
+      throw RunError("contact/hertz_mindlin: particle " + std::to_string(P.id[i]) +
+                     " has material index " + std::to_string(a) + " of " +
+                     std::to_string(n_mat_));
+    const double r = P.radius[i], m = P.mass[i];
+    const double rho = m / (4.0 / 3.0 * std::numbers::pi * r * r * r);
+    const double G = E_[a] / (2 * (1 + nu_[a]));
+    t_ray = std::min(t_ray, std::numbers::pi * r * std::sqrt(rho / G) /
+                                (0.1631 * nu_[a] + 0.8766));
+    auto hertz = [](double ms, double rs, double es, double v) {
+      return 2.87 * std::pow(ms * ms / (rs * es * es * v), 0.2);
+    };
+    t_hertz = std::min(t_hertz, hertz(0.5 * m, 0.5 * r, estar_[a * n_mat_ + a], v_pp));
+    for (const Wall& w : s.walls.list)
+      if (w.material < n_mat_)
+        t_hertz = std::min(t_hertz, hertz(m, r, estar_[a * n_mat_ + w.material], v_pw));
+  }
+  return {{"Rayleigh", t_ray}, {"Hertz", t_hertz}};
+}
+
+}  // namespace grainlab::contact

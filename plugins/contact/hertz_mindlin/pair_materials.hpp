@@ -1,0 +1,65 @@
+#pragma once
+// Pair properties shared by the contact plugins (header only; each plugin is its own .so).
+// physics.md section 1: 1/E* = sum (1-nu^2)/E, 1/G* = sum 2(2-nu)(1+nu)/E, and the pair
+// value of restitution, mu_s, mu_r, eta_r, beta_r is the geometric mean of both materials'.
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "grainlab/errors.hpp"
+#include "grainlab/state.hpp"
+
+namespace grainlab::contact {
+
+// Elastic constants of one material, checked (a clear error naming the JSON pointer).
+struct Elastic {
+  double E = 0, nu = 0;
+};
+
+inline std::string material_pointer(const Materials& m, std::size_t k, const char* key) {
+  return "/materials/" + m.names[k] + "/" + key;
+}
+
+inline Elastic read_elastic(const Materials& m, std::size_t k) {
+  Elastic el{m.get(k, "E"), m.get(k, "nu")};
+  if (!(el.E > 0))
+    throw InputError(material_pointer(m, k, "E") + ": Young's modulus must be > 0 Pa");
+  if (!(el.nu > -1 && el.nu < 0.5))
+    throw InputError(material_pointer(m, k, "nu") + ": Poisson's ratio must lie in (-1, 0.5)");
+  return el;
+}
+
+// A property with bounds [lo, hi] (hi may be +inf); lo_open makes lo exclusive.
+inline double read_bounded(const Materials& m, std::size_t k, const char* key, double lo,
+                           double hi, bool lo_open = false) {
+  const double v = m.get(k, key);
+  const bool ok = (lo_open ? v > lo : v >= lo) && v <= hi;
+  if (!ok) {
+    std::string range = std::string(lo_open ? "(" : "[") + std::to_string(lo) + ", " +
+                        (std::isinf(hi) ? std::string("inf)") : std::to_string(hi) + "]");
+    throw InputError(material_pointer(m, k, key) + ": " + std::to_string(v) +
+                     " is outside " + range);
+  }
+  return v;
+}
+
+inline double e_star(const Elastic& a, const Elastic& b) {
+  return 1.0 / ((1 - a.nu * a.nu) / a.E + (1 - b.nu * b.nu) / b.E);
+}
+inline double g_star(const Elastic& a, const Elastic& b) {
+  return 1.0 / (2 * (2 - a.nu) * (1 + a.nu) / a.E + 2 * (2 - b.nu) * (1 + b.nu) / b.E);
+}
+inline double geometric_mean(double a, double b) { return std::sqrt(a * b); }
+
+// beta = ln e / sqrt(ln^2 e + pi^2) (<= 0; 0 for e = 1).
+inline double restitution_beta(double e) {
+  const double le = std::log(e);
+  return le / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
+}
+
+// Restitution read with its physical range (0, 1]: e = 0 would make ln e infinite.
+inline double read_restitution(const Materials& m, std::size_t k) {
+  return read_bounded(m, k, "restitution", 0.0, 1.0, true);
+}
+
+}  // namespace grainlab::contact

@@ -1,0 +1,1 @@
+grainlab_add_plugin(generator/random_loose SOURCES random_loose.cpp psd.cpp)

@@ -1,0 +1,1 @@
+grainlab_add_plugin(servo/constant_p SOURCES constant_p.cpp LIBRARIES grainlab_servo_common)

@@ -1,0 +1,2 @@
+grainlab_add_plugin(servo/isotropic_consolidation SOURCES isotropic_consolidation.cpp
+  LIBRARIES grainlab_servo_common)

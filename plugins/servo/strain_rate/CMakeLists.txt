@@ -1,0 +1,1 @@
+grainlab_add_plugin(servo/strain_rate SOURCES strain_rate.cpp LIBRARIES grainlab_servo_common)

@@ -1,0 +1,1 @@
+grainlab_add_plugin(servo/true_triaxial SOURCES true_triaxial.cpp LIBRARIES grainlab_servo_common)

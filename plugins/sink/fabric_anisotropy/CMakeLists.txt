@@ -1,0 +1,1 @@
+grainlab_add_plugin(sink/fabric_anisotropy SOURCES fabric_anisotropy.cpp LIBRARIES grainlab_micromech)

@@ -1,0 +1,121 @@
+// sink/macro_stress: the macro response of a cell test as the time series /series/macro
+// (columns: macro_measures.cpp, docs/results.md), plus cheap metrics (I_uf, coordination,
+// void_ratio) every metrics_every steps for end conditions. Warns through the run log when
+// I_uf stays above iuf_warn for more than warn_fraction of a stage's records (the shear is
+// then not quasi-static: lower the strain rate / inertial number).
+#include <sstream>
+
+#include "grainlab/errors.hpp"
+#include "grainlab/plugin.hpp"
+#include "grainlab/servo/quasi_static.hpp"
+#include "macro_measures.hpp"
+
+namespace grainlab::macro {
+
+class MacroStress final : public Sink {
+ public:
+  void setup(Setup& su) override {
+    pointer_ = su.pointer;
+    log_ = su.log;
+    axes_ = servo::parse_axes(su.params);
+    iuf_warn_ = su.params.num("iuf_warn");
+    warn_fraction_ = su.params.num("warn_fraction");
+    metrics_every_ = su.params.integer("metrics_every");
+  }
+
+  void stage_begin(SimState& s) override {
+    servo::require_cell(s, "sink/macro_stress (" + pointer_ + ")");
+    if (!(resumed_ && active_ && stage_ == s.stage)) {
+      ref_.capture(s.walls);
+      records_ = over_ = 0;
+      warned_ = false;
+    }
+    resumed_ = false;
+    active_ = true;
+    stage_ = s.stage;
+    g_.d50 = servo::mass_median_diameter(s.particles);
+    g_.rho = servo::grain_density(s.particles);
+    g_.v_solid = s.particles.solid_volume();
+  }
+
+  void every_step(SimState& s) override {
+    if (s.stage_step % metrics_every_ != 0) return;
+    s.metrics["I_uf"] = servo::unbalanced_force_index(s);
+    s.metrics["coordination"] = coordination(s).z;
+    s.metrics["void_ratio"] = servo::void_ratio(s.walls, g_.v_solid);
+  }
+
+  void observe(const SimState& s, Recorder& out) override {
+    const double iuf = servo::unbalanced_force_index(s);
+    out.row("macro", macro_row(s, axes_, ref_, g_, iuf));
+    ++records_;
+    if (iuf > iuf_warn_) ++over_;
+    if (!warned_ && records_ >= 20 && double(over_) > warn_fraction_ * double(records_)) {
+      warned_ = true;
+      if (log_) log_(message(s));
+    }
+  }
+
+  void stage_end(SimState& s) override {
+    if (records_ > 0 && double(over_) > warn_fraction_ * double(records_) && log_)
+      log_(message(s) + " (stage end)");
+    active_ = false;
+  }
+
+  json save() const override {
+    return {{"ref", ref_.save()}, {"records", records_}, {"over", over_}, {"warned", warned_},
+            {"active", active_}, {"stage", stage_}};
+  }
+  void load(const json& j) override {
+    if (j.empty()) return;
+    ref_.load(j.at("ref"));
+    records_ = j.at("records").get<long long>();
+    over_ = j.at("over").get<long long>();
+    warned_ = j.at("warned").get<bool>();
+    active_ = j.at("active").get<bool>();
+    stage_ = j.at("stage").get<std::string>();
+    resumed_ = true;
+  }
+
+ private:
+  std::string message(const SimState& s) const {
+    std::ostringstream o;
+    o << "WARNING: I_uf above " << iuf_warn_ << " in " << over_ << " of " << records_
+      << " records of stage '" << s.stage << "' (more than " << warn_fraction_
+      << "): not quasi-static; lower the strain rate or the inertial number";
+    return o.str();
+  }
+
+  std::string pointer_, stage_;
+  std::function<void(const std::string&)> log_;
+  servo::TestAxes axes_;
+  servo::CellReference ref_;
+  GrainScale g_;
+  double iuf_warn_ = 0.01, warn_fraction_ = 0.1;
+  long long metrics_every_ = 100, records_ = 0, over_ = 0;
+  bool warned_ = false, active_ = false, resumed_ = false;
+};
+
+}  // namespace grainlab::macro
+
+static grainlab::PluginInfo info() {
+  using grainlab::P;
+  using grainlab::ParamType;
+  return grainlab::make_plugin<grainlab::macro::MacroStress>(
+      "sink/macro_stress", "1.0",
+      "Macro response of a six-wall cell test, series 'macro': strains (from the stage start), "
+      "total wall stresses sigma_1..3 of the test directions, u, p', q, sin(phi'), b, void "
+      "ratio, coordination (plain and mechanical), I_uf (Eq. 24), inertial number, and the "
+      "Love-Weber stress (Eq. 39, particle pairs + wall contacts) with its principal values "
+      "(lw_*). Publishes I_uf, coordination, void_ratio every metrics_every steps; warns when "
+      "I_uf > iuf_warn in more than warn_fraction of a stage's records.",
+      {grainlab::servo::axes_param(),
+       P("iuf_warn", ParamType::Number, "1", "quasi-static limit of I_uf").def(0.01).min(0, true),
+       P("warn_fraction", ParamType::Number, "1",
+         "fraction of a stage's records above iuf_warn that triggers the warning")
+           .def(0.1).min(0).max(1),
+       P("metrics_every", ParamType::Integer, "steps",
+         "interval of the published metrics I_uf, coordination, void_ratio")
+           .def(100).min(1)});
+}
+GRAINLAB_PLUGIN(info)

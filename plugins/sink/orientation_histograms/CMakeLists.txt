@@ -1,0 +1,1 @@
+grainlab_add_plugin(sink/orientation_histograms SOURCES orientation_histograms.cpp LIBRARIES grainlab_micromech)

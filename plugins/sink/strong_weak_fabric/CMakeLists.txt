@@ -1,0 +1,1 @@
+grainlab_add_plugin(sink/strong_weak_fabric SOURCES strong_weak_fabric.cpp LIBRARIES grainlab_micromech)

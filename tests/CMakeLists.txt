@@ -1,0 +1,26 @@
+# Every tests/<area>/CMakeLists.txt adds its tests; grainlab_add_test() registers one
+# GoogleTest executable with ctest.
+include(GoogleTest)
+function(grainlab_add_test name)
+  cmake_parse_arguments(GT "" "TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  add_executable(${name} ${GT_SOURCES})
+  target_link_libraries(${name} PRIVATE grainlab_core GTest::gtest GTest::gtest_main ${GT_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE
+    GRAINLAB_TEST_PLUGIN_DIR="${GRAINLAB_PLUGIN_BUILD_DIR}"
+    GRAINLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRAINLAB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(NOT GT_TIMEOUT)
+    set(GT_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${GT_TIMEOUT} ENVIRONMENT "GRAINLAB_PLUGIN_PATH=${GRAINLAB_PLUGIN_BUILD_DIR}")
+  # plugins must be built before the tests that load them
+  add_dependencies(${name} grainlab_all_plugins)
+endfunction()
+file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT test_dirs)
+foreach(dir ${test_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,35 @@
+# Tests of the input side: parameters, registry (with deliberately broken plugins), the
+# document model (JSON/XML, overrides), validation messages and the generated files.
+# Test-only plugins go to ${CMAKE_BINARY_DIR}/test-plugins/<case>/, never into the real
+# plugin directory, and are not installed.
+set(test_plugin_root ${CMAKE_BINARY_DIR}/test-plugins)
+set(config_test_plugins "")
+function(config_test_plugin case file)
+  cmake_parse_arguments(TP "" "NAME" "DEFINES" ${ARGN})
+  set(target config_tp_${case}_${file})
+  add_library(${target} MODULE ${CMAKE_CURRENT_SOURCE_DIR}/${TP_NAME})
+  target_link_libraries(${target} PRIVATE grainlab_core)
+  target_compile_definitions(${target} PRIVATE ${TP_DEFINES})
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME libgrainlab_${file}
+    CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${test_plugin_root}/${case})
+  set(config_test_plugins ${config_test_plugins} ${target} PARENT_SCOPE)
+endfunction()
+
+config_test_plugin(good probe NAME probe_plugin.cpp)
+config_test_plugin(abi future NAME bad_plugins/abi_mismatch.cpp)
+config_test_plugin(noabi no_abi NAME bad_plugins/no_abi.cpp)
+config_test_plugin(nofactory no_factory NAME bad_plugins/no_factory.cpp)
+config_test_plugin(dup probe_a NAME probe_plugin.cpp)
+config_test_plugin(dup probe_b NAME probe_plugin.cpp)
+config_test_plugin(badname flat NAME probe_plugin.cpp DEFINES PROBE_NAME="flatname")
+config_test_plugin(badcat weird NAME probe_plugin.cpp DEFINES PROBE_NAME="weather/rain")
+# Same name as the good probe in another directory: shadowed, not a conflict.
+config_test_plugin(shadow probe NAME probe_plugin.cpp)
+
+grainlab_add_test(config_tests
+  SOURCES test_params.cpp test_registry.cpp test_documents.cpp test_validation.cpp
+          test_generated.cpp ${PROJECT_SOURCE_DIR}/apps/grainlab/listing.cpp
+  TIMEOUT 60)
+target_include_directories(config_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/grainlab)
+target_compile_definitions(config_tests PRIVATE GRAINLAB_CONFIG_TEST_PLUGINS="${test_plugin_root}")
+add_dependencies(config_tests ${config_test_plugins})

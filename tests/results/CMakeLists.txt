@@ -1,0 +1,25 @@
+# results.h5 writer (series, arrays, attributes, metadata, snapshots, XDMF, kill -9
+# durability) and the plotting script run on a synthetic file.
+grainlab_add_test(test_results
+  SOURCES test_hdf5_recorder.cpp test_results_durability.cpp test_xdmf.cpp
+  LIBRARIES ${HDF5_C_LIBRARIES} ${GRAINLAB_PUGIXML_LIB}
+  TIMEOUT 60)
+target_include_directories(test_results SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${GRAINLAB_PUGIXML_INC})
+
+# Writes results.h5 files from closed-form curves through Hdf5Recorder for the plot test.
+add_executable(make_synthetic_results make_synthetic_results.cpp)
+target_link_libraries(make_synthetic_results PRIVATE grainlab_core)
+
+set(GRAINLAB_SYSTEM_PYTHON /usr/bin/python3)  # Debian's: has matplotlib, h5py, numpy
+if(EXISTS ${GRAINLAB_SYSTEM_PYTHON})
+  add_test(NAME results_plot_script
+    COMMAND ${GRAINLAB_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py
+            --plot ${PROJECT_SOURCE_DIR}/apps/plot/grainlab_plot.py
+            --writer $<TARGET_FILE:make_synthetic_results>
+            --work ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
+  set_tests_properties(results_plot_script PROPERTIES TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
+  # ctest runs tests, not builds: make sure the writer exists when the tests are built.
+  add_dependencies(test_results make_synthetic_results)
+else()
+  message(STATUS "results_plot_script test skipped: ${GRAINLAB_SYSTEM_PYTHON} not found")
+endif()
