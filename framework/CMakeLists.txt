@@ -31,3 +31,19 @@ install(TARGETS grainlab_core EXPORT grainlabTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/grainlab DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# ---- the installed package: find_package(grainlab) for plugins built out of tree -------
+include(CMakePackageConfigHelpers)
+set_target_properties(grainlab_core PROPERTIES EXPORT_NAME core)  # grainlab::core
+set(grainlab_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/grainlab)
+install(EXPORT grainlabTargets NAMESPACE grainlab:: DESTINATION ${grainlab_cmake_dir})
+configure_package_config_file(cmake/grainlabConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/grainlabConfig.cmake
+  INSTALL_DESTINATION ${grainlab_cmake_dir}
+  PATH_VARS GRAINLAB_PLUGIN_INSTALL_DIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/grainlabConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/grainlabConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/grainlabConfigVersion.cmake
+  ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GrainlabPlugin.cmake
+  DESTINATION ${grainlab_cmake_dir})

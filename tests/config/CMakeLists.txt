@@ -28,8 +28,8 @@ config_test_plugin(shadow probe NAME probe_plugin.cpp)
 
 grainlab_add_test(config_tests
   SOURCES test_params.cpp test_registry.cpp test_documents.cpp test_validation.cpp
-          test_generated.cpp ${PROJECT_SOURCE_DIR}/apps/grainlab/listing.cpp
+          test_generated.cpp test_cli.cpp ${PROJECT_SOURCE_DIR}/apps/grainlab/listing.cpp
   TIMEOUT 60)
 target_include_directories(config_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/grainlab)
 target_compile_definitions(config_tests PRIVATE GRAINLAB_CONFIG_TEST_PLUGINS="${test_plugin_root}")
-add_dependencies(config_tests ${config_test_plugins})
+add_dependencies(config_tests ${config_test_plugins} grainlab)

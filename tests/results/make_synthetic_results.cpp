@@ -4,12 +4,15 @@
 // Shear: sin(phi') = S_PEAK * 2x / (1 + x^2), x = eps_a / EPS_PEAK (peak S_PEAK at EPS_PEAK,
 // sampled exactly); sigma_3 = 160 kPa; sigma_2 from b (+ a deterministic wobble of
 // amplitude 0.01). A short consolidation stage comes first with a meaningless b = 1.
+// Unless --macro-only: fabric, sff, strong_weak series, two histogram states and two
+// snapshots of a 27-sphere lattice with 54 touching contacts (for the ParaView check).
 #include <cmath>
 #include <cstring>
 #include <iostream>
 #include <numbers>
 
 #include "grainlab/hdf5_recorder.hpp"
+#include "grainlab/state.hpp"
 
 namespace {
 
@@ -28,6 +31,41 @@ std::vector<double> peanut(double scale, double a) {
   }
   return h;
 }
+
+// A 3 x 3 x 3 simple-cubic lattice of unit spheres 1.9 apart: every lattice neighbour pair
+// overlaps by 0.1 (54 contacts), with fn growing along x so force chains are visible.
+struct Lattice {
+  grainlab::SimState s;
+  std::vector<std::uint32_t> i, j;
+  std::vector<double> nx, ny, nz, overlap, fn, ft;
+  Lattice() {
+    auto& p = s.particles;
+    auto idx = [](int a, int b, int c) { return std::uint32_t(a * 9 + b * 3 + c); };
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        for (int c = 0; c < 3; ++c) {
+          p.id.push_back(100 + idx(a, b, c));
+          p.x.push_back(1.9 * a), p.y.push_back(1.9 * b), p.z.push_back(1.9 * c);
+          p.radius.push_back(1.0);
+          for (auto* v : {&p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fy, &p.fz}) v->push_back(0);
+          p.fx.push_back(a - 1.0);
+        }
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        for (int c = 0; c < 3; ++c)
+          for (int d = 0; d < 3; ++d) {
+            int e[3] = {a, b, c};
+            if (++e[d] > 2) continue;
+            i.push_back(idx(e[0], e[1], e[2])), j.push_back(idx(a, b, c));
+            nx.push_back(d == 0), ny.push_back(d == 1), nz.push_back(d == 2);
+            overlap.push_back(0.1), fn.push_back(1.0 + a), ft.push_back(0);
+          }
+    auto& bt = s.pp;
+    bt.n = i.size();
+    bt.i = i, bt.j = j, bt.nx = nx, bt.ny = ny, bt.nz = nz, bt.overlap = overlap, bt.fn = fn;
+    bt.ftx = ft, bt.fty = ft, bt.ftz = ft;
+  }
+};
 
 }  // namespace
 
@@ -76,9 +114,9 @@ int main(int argc, char** argv) {
                        {"a_t_d", at * x / (1 + x)}, {"a_r_11", ar}, {"a_r_22", -ar / 2},
                        {"a_r_33", -ar / 2}});
     rec.row("sff", {{"axial_strain", ea}, {"sin_phi_lw", s}, {"sin_phi_sff", 0.95 * s}});
-    rec.row("strong_weak", {{"axial_strain", ea}, {"strong_R1", 0.33 + 0.1 * x / (1 + x)},
-                            {"strong_R2", 0.33}, {"strong_R3", 0.34 - 0.1 * x / (1 + x)},
-                            {"weak_R1", 0.333}, {"weak_R2", 0.333}, {"weak_R3", 0.334}});
+    rec.row("strong_weak", {{"axial_strain", ea}, {"R_s_1", 0.33 + 0.1 * x / (1 + x)},
+                            {"R_s_2", 0.33}, {"R_s_3", 0.34 - 0.1 * x / (1 + x)},
+                            {"R_w_1", 0.333}, {"R_w_2", 0.333}, {"R_w_3", 0.334}});
   }
   if (!macro_only) {
     rec.array("/histograms/initial/normals", peanut(1 / (4 * std::numbers::pi), 0.0), {18, 36});
@@ -89,6 +127,11 @@ int main(int argc, char** argv) {
     rec.array("/histograms/peak/mean_fn", peanut(10.0, 2.0), {18, 36});
     rec.array("/histograms/peak/mean_ft", peanut(2.0, -1.0), {18, 36});
     rec.attribute("/histograms/peak", "axial_strain", kEpsPeak);
+    Lattice lat;
+    for (int k = 0; k < 2; ++k) {
+      lat.s.time = 0.01 * k;
+      rec.snapshot(lat.s, k == 0 ? "initial" : "final");
+    }
   }
   rec.flush();
   return 0;

@@ -13,9 +13,10 @@ namespace boost::dll { class shared_library; }
 namespace grainlab {
 
 struct LoadedPlugin {
+  // Declared first so it is destroyed last: `info` holds code (the factory) from the library.
+  std::shared_ptr<boost::dll::shared_library> lib;
   PluginInfo info;
   std::string library;  // absolute path of the .so
-  std::shared_ptr<boost::dll::shared_library> lib;  // kept alive while components live
 };
 
 class Registry {

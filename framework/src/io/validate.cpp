@@ -362,6 +362,7 @@ bool rewrite(const json& schema, const json& doc, Problem& p) {
   if (starts(d, "String should be no fewer than")) { p.msg = "must not be empty"; return true; }
   if (starts(d, "Elements at indexes")) { p.msg = "each entry may appear only once (" + d + ")"; return true; }
   if (starts(d, "Failed to match expected value set by 'const'")) return false;  // if/then probes
+  if (starts(d, "Missing dependency")) return false;  // conditions and intervals: the Checker explains
   return true;  // wrappers ("Failed to validate ..."): dropped later when more specific ones exist
 }
 

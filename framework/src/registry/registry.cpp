@@ -50,7 +50,11 @@ bool is_plugin_file(const fs::path& p) {
 
 LoadedPlugin open_plugin(const std::string& path) {
   fs::path abs = fs::absolute(path);
-  auto lib = std::make_shared<boost::dll::shared_library>();
+  // Plugins stay mapped until the process exits: a copy of a PluginInfo (its std::function
+  // factory) or a component may outlive the registry that loaded it, and unloading code
+  // still referenced crashes far from the cause. So the handle is never closed.
+  std::shared_ptr<boost::dll::shared_library> lib(new boost::dll::shared_library(),
+                                                  [](boost::dll::shared_library*) {});
   try {
     lib->load(abs, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {

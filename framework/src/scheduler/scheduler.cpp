@@ -164,6 +164,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
 
   const json& stages = doc.at("stages");
   bool history_loaded = false;
+  double particle_steps = 0, loop_seconds = 0;  // throughput of the stepping loops
   for (std::size_t si = first_stage; si < stages.size(); ++si) {
     const json& st = stages[si];
     const std::string sptr = "/stages/" + std::to_string(si);
@@ -245,6 +246,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       c->interval.mark(s);
     }
     detail::Progress progress(s.stage, opt.quiet);
+    const auto loop_t0 = std::chrono::steady_clock::now();
+    const std::int64_t loop_step0 = s.step;
 
     while (!cond.done(s, s.time - stage_t0)) {
       if (max_steps >= 0 && s.stage_step >= max_steps) {
@@ -288,6 +291,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       }
     }
     progress.finish(s.step);
+    loop_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_t0).count();
+    particle_steps += double(s.step - loop_step0) * double(s.particles.size());
     for (auto& [c, sink] : sinks) sink->observe(s, rec);
     for (Instance* c : active) c->obj->stage_end(s);
     rec.snapshot(s, s.stage);
@@ -310,6 +315,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     log(o.str());
   }
   rec.flush();
+  // The last line: throughput of the stepping loops (output and set-up excluded).
+  std::printf("particle-steps/s: %.4g\n", loop_seconds > 0 ? particle_steps / loop_seconds : 0.0);
+  std::fflush(stdout);
 }
 
 }  // namespace grainlab

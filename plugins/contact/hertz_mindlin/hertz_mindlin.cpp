@@ -18,6 +18,7 @@ void HertzMindlin::setup(Setup& s) {
   tangential_damping = s.params.flag("tangential_damping");
   rescale_history = s.params.str("history_rotation") == "project_rescale";
   impact_speed_floor = s.params.num("impact_speed_floor");
+  coulomb_on_total = s.params.str("coulomb_cap") == "total";
 }
 
 std::vector<HistoryDecl> HertzMindlin::history() const {
@@ -73,7 +74,7 @@ void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
   double *fn = b.fn.data(), *ftx = b.ftx.data(), *fty = b.fty.data(), *ftz = b.ftz.data();
   double* kno = b.kn.data();
   const double dt = b.dt;
-  const bool limit = limit_force, rescale = rescale_history;
+  const bool limit = limit_force, rescale = rescale_history, cap_total = coulomb_on_total;
   const long n = static_cast<long>(b.n);
 
 #pragma omp parallel for schedule(static)
@@ -116,9 +117,25 @@ void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
       const double r = sx * ex + sy * ey + sz * ez;
       sx -= r * ex; sy -= r * ey; sz -= r * ez;
     }
-    const double smag = std::sqrt(sx * sx + sy * sy + sz * sz);
     double Ftx = -ktk * sx, Fty = -ktk * sy, Ftz = -ktk * sz;
-    const double Fel = ktk * smag, Ffric = p.mu_s * std::fabs(Fn);
+    const double Ffric = p.mu_s * std::fabs(Fn);
+    if (cap_total) {
+      // Coulomb on spring + dashpot: above mu |F_n| the force sits on the limit along the
+      // trial direction, and the spring is truncated to carry it alone (as LIGGGHTS does
+      // for the spring force), so |F_t| <= mu_s |F_n| always
+      Ftx -= gt * vtx; Fty -= gt * vty; Ftz -= gt * vtz;
+      const double F = std::sqrt(Ftx * Ftx + Fty * Fty + Ftz * Ftz);
+      if (F > Ffric) {
+        const double ratio = Ffric / F;
+        Ftx *= ratio; Fty *= ratio; Ftz *= ratio;
+        sx = -Ftx / ktk; sy = -Fty / ktk; sz = -Ftz / ktk;
+      }
+      hx[k] = sx; hy[k] = sy; hz[k] = sz;
+      ftx[k] += Ftx; fty[k] += Fty; ftz[k] += Ftz;
+      continue;
+    }
+    const double smag = std::sqrt(sx * sx + sy * sy + sz * sz);
+    const double Fel = ktk * smag;
     if (Fel > Ffric) {  // sliding: on the Coulomb limit, spring truncated, no damping
       if (smag != 0) {
         const double ratio = Ffric / Fel;

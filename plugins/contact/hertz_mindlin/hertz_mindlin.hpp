@@ -31,6 +31,7 @@ class HertzMindlin : public ContactModel {
   bool limit_force = false;        // clip F_n at 0 (LIGGGHTS limitForce on)
   bool tangential_damping = true;  // LIGGGHTS tangential_damping (default on)
   bool rescale_history = false;    // keep |d_t| when rotating it (LIGGGHTS 3.8 does not)
+  bool coulomb_on_total = false;   // cap elastic + damping (LIGGGHTS caps the elastic part)
   double impact_speed_floor = 1.0; // m/s, lowest impact speed the Hertz estimate assumes
 
   const std::vector<HertzPair>& table() const { return pairs_; }

@@ -25,6 +25,13 @@ static grainlab::PluginInfo info() {
          "its length, as LAMMPS pair granular)")
            .def("project")
            .choices({"project", "project_rescale"}),
+       P("coulomb_cap", ParamType::String, "",
+         "what the Coulomb limit caps: elastic (LIGGGHTS: the spring force; while it sticks "
+         "the dashpot is added unchecked, so |F_t| may exceed mu_s |F_n|) or total (spring + "
+         "dashpot checked, spring truncated to carry the capped force: |F_t| <= mu_s |F_n| "
+         "always)")
+           .def("elastic")
+           .choices({"elastic", "total"}),
        P("impact_speed_floor", ParamType::Number, "m/s",
          "lowest impact speed assumed by the Hertz time-step estimate")
            .def(1.0)

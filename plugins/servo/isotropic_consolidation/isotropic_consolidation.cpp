@@ -43,6 +43,7 @@ class IsotropicConsolidation final : public Servo {
     check_every_ = p.integer("check_every");
     hold_checks_ = p.integer("hold_checks");
     restore_ = p.flag("restore_friction");
+    axes_ = parse_axes(p);
     for (const char* role : {"contact", "contact_1", "contact_2", "rolling"}) {
       Component* c = su.use ? su.use(role) : nullptr;
       if (!c) continue;
@@ -118,6 +119,10 @@ class IsotropicConsolidation final : public Servo {
     m["u"] = stress.pore_pressure();
     m["servo_error_p"] = perr;
     m["volumetric_strain"] = ref_.volumetric(w);
+    // Strains of the test directions since the stage start (sinks may record by strain).
+    m["eps_1"] = m["axial_strain"] = ref_.strain(w, axes_[0]);
+    m["eps_2"] = ref_.strain(w, axes_[1]);
+    m["eps_3"] = ref_.strain(w, axes_[2]);
     m["mu_compact"] = mu_;
     if (!consolidated_ && s.stage_step % check_every_ == 0) check(s, perr, e);
     m["consolidated"] = consolidated_ ? 1.0 : 0.0;
@@ -185,6 +190,7 @@ class IsotropicConsolidation final : public Servo {
   long long check_every_ = 200, hold_checks_ = 3;
   bool restore_ = true;
   std::vector<ContactModel*> models_;
+  TestAxes axes_;
   StressLaw law_;
   WallStiffness k_;
   CellReference ref_;
@@ -206,9 +212,10 @@ static grainlab::PluginInfo info() {
       "void ratio e0, reached by lowering the particles' mu_s stepwise whenever the sample is "
       "in equilibrium at p above e0 (uses: contact = the contact model(s) to re-tabulate; "
       "roles contact, contact_1, contact_2, rolling). Publishes void_ratio, p_total, p_eff, u, "
-      "servo_error_p, volumetric_strain, mu_compact, I_uf (at checks), consolidated (0/1), "
+      "servo_error_p, volumetric_strain, axial_strain and eps_1..3 (from the stage start, directions as axes), mu_compact, I_uf (at checks), consolidated (0/1), "
       "e0_reached.",
-      {P("p", ParamType::Number, "Pa", "target mean total stress (drained: p')").min(0, true),
+      {grainlab::servo::axes_param(),
+       P("p", ParamType::Number, "Pa", "target mean total stress (drained: p')").min(0, true),
        P("e0", ParamType::Number, "1", "target void ratio; 0 = none (stop at p)").def(0.0).min(0),
        P("e_tol", ParamType::Number, "1", "accepted void ratio above e0").def(0.005).min(0),
        P("p_tol", ParamType::Number, "1", "accepted relative stress error on every axis")

@@ -23,17 +23,23 @@ class StrainRate final : public Servo {
     active_ = true;
     stage_ = s.stage;
     v_solid_ = s.particles.solid_volume();
+    // Speeds from the first step on (control() runs after each step).
+    for (int k = 0; k < 3; ++k) set_axis_speed(s.walls, axes_[k], 0.5 * rates_[k] * ref_.L0[axes_[k]]);
+    publish(s, StressReader(s));  // this stage's metrics before its end condition is checked
   }
   void stage_end(SimState& s) override {
     for (int a = 0; a < 3; ++a) set_axis_speed(s.walls, a, 0.0);
     active_ = false;
   }
   void control(SimState& s, const StressReader& stress) override {
+    for (int k = 0; k < 3; ++k) set_axis_speed(s.walls, axes_[k], 0.5 * rates_[k] * ref_.L0[axes_[k]]);
+    publish(s, stress);
+  }
+  void publish(SimState& s, const StressReader& stress) {
     auto& m = s.metrics;
     double eff = 0;
     for (int k = 0; k < 3; ++k) {
       const int ax = axes_[k];
-      set_axis_speed(s.walls, ax, 0.5 * rates_[k] * ref_.L0[ax]);
       const std::string n = std::to_string(k + 1);
       m["eps_" + n] = ref_.strain(s.walls, ax);
       m["sigma_" + n] = stress.total(ax);

@@ -50,6 +50,8 @@ class FabricAnisotropy : public Sink {
     add_principal_directions(c, "R", pR);
     add_principal_directions(c, "a_n", pn);
     add_principal_directions(c, "a_t", pt);
+    add_principal_directions(c, "a_n_direct", pnd);
+    add_principal_directions(c, "a_t_direct", ptd);
     add_components(c, "a_r", a.ar);
     add_components(c, "a_n", a.binned.an);
     add_components(c, "a_t", a.binned.at);

@@ -23,7 +23,8 @@ std::vector<ParamDecl> mixed_shear_params() {
           .def(2.5e-4).min(0, true).max(0.1),
       P("alpha", ParamType::Number, "1",
         "servo gain: the fraction of the stress error one step would remove against a "
-        "rigid assembly (docs/servos.md)")
+        "rigid assembly (docs/servos.md); 0.25 made constant_p oscillate on a 400-sphere "
+        "sample")
           .def(0.1).min(0, true).max(1),
       P("speed_factor", ParamType::Number, "1",
         "lateral wall speed cap, in units of direction 1's wall speed")
@@ -74,6 +75,10 @@ void MixedShearServo::stage_begin(SimState& s) {
   active_ = true;
   stage_ = s.stage;
   begin(sig, keep);
+  // Direction 1 moves from the first step on (control() runs after each step), and the
+  // metrics are this stage's before its end condition is first checked.
+  set_axis_speed(s.walls, axes_[0], 0.5 * rate_ * ref_.L0[axes_[0]]);
+  publish_metrics(s, rd);
 }
 
 void MixedShearServo::stage_end(SimState& s) {
@@ -83,11 +88,8 @@ void MixedShearServo::stage_end(SimState& s) {
 
 void MixedShearServo::control(SimState& s, const StressReader& stress) {
   Walls& w = s.walls;
-  std::array<double, 3> sig{}, eff{};
-  for (int k = 0; k < 3; ++k) {
-    sig[k] = stress.total(axes_[k]);
-    eff[k] = stress.effective(axes_[k]);
-  }
+  std::array<double, 3> sig{};
+  for (int k = 0; k < 3; ++k) sig[k] = stress.total(axes_[k]);
   // Direction 1: constant engineering rate (wall speed from the reference length).
   const double v1 = 0.5 * rate_ * ref_.L0[axes_[0]];
   set_axis_speed(w, axes_[0], v1);
@@ -99,7 +101,17 @@ void MixedShearServo::control(SimState& s, const StressReader& stress) {
     const int ax = axes_[k];
     set_axis_speed(w, ax, law_.speed(tgt[k - 1], sig[k], face_area(w, ax), k_.axis(w, ax), s.dt, v_max));
   }
+  publish_metrics(s, stress);
+}
 
+void MixedShearServo::publish_metrics(SimState& s, const StressReader& stress) {
+  const Walls& w = s.walls;
+  std::array<double, 3> sig{}, eff{};
+  for (int k = 0; k < 3; ++k) {
+    sig[k] = stress.total(axes_[k]);
+    eff[k] = stress.effective(axes_[k]);
+  }
+  const auto tgt = lateral_targets(sig);
   auto& m = s.metrics;
   const double q = sig[0] - sig[2];
   const double b_act = std::abs(q) > 0 ? (sig[1] - sig[2]) / q : 0.0;

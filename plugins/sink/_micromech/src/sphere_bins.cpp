@@ -60,7 +60,9 @@ Vec3 SphereBins::to_global(double l1, double l2, double l3) const {
 
 std::size_t SphereBins::index(double x, double y, double z) const {
   const double g[3] = {x, y, z};
-  const double l1 = g[axis_], l2 = g[(axis_ + 1) % 3], l3 = g[(axis_ + 2) % 3];
+  // "+ 0.0" turns -0.0 into +0.0: on the polar axis itself phi is undefined, and the
+  // bin must not depend on the sign of a zero (as it would through atan2).
+  const double l1 = g[axis_], l2 = g[(axis_ + 1) % 3] + 0.0, l3 = g[(axis_ + 2) % 3] + 0.0;
   const double th = std::acos(std::clamp(l1, -1.0, 1.0));
   double ph = std::atan2(l3, l2);
   if (ph < 0) ph += 2 * std::numbers::pi;

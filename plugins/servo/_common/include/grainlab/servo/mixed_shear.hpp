@@ -40,6 +40,7 @@ class MixedShearServo : public Servo {
   TestAxes axes_;
   double b_ = 0;
  private:
+  void publish_metrics(SimState& s, const StressReader& stress);
   double rate_param_ = 0, inertial_param_ = 0, speed_factor_ = 10;
   StressLaw law_;
   WallStiffness k_;

@@ -1,0 +1,15 @@
+# The grainlab executable (bin/grainlab in the build tree and the install prefix).
+add_executable(grainlab main.cpp listing.cpp)
+target_link_libraries(grainlab PRIVATE grainlab_core CLI11::CLI11)
+target_compile_options(grainlab PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(grainlab PRIVATE GRAINLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(grainlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+  # installed: find libgrainlab_core next door, wherever the prefix is
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+# The real plugins are part of a working grainlab: build them with it.
+if(TARGET grainlab_all_plugins)
+  add_dependencies(grainlab grainlab_all_plugins)
+endif()
+install(TARGETS grainlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/apps/plot/grainlab_plot.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/grainlab/plot OPTIONAL)

@@ -1,0 +1,153 @@
+// grainlab: the command line. Exit codes: 0 success, 2 bad input (InputError, PluginError,
+// bad arguments), 1 run failure (RunError or anything else). See docs/cli.md.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <grainlab/errors.hpp>
+#include <grainlab/experiment.hpp>
+#include <grainlab/registry.hpp>
+#include <grainlab/scheduler.hpp>
+#include <grainlab/version.hpp>
+
+#include "listing.hpp"
+
+namespace fs = std::filesystem;
+using namespace grainlab;
+
+namespace {
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(path + ": cannot write the file");
+  out << text;
+  if (!out) throw InputError(path + ": writing failed");
+}
+
+bool ends_with(const std::string& s, const std::string& t) {
+  return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
+}
+
+// The plotting script: next to an installed grainlab first, else in the source tree.
+std::string plot_script() {
+  std::vector<fs::path> candidates;
+  boost::system::error_code ec;
+  auto exe = boost::dll::program_location(ec);
+  if (!ec) candidates.push_back(fs::path(exe.string()).parent_path().parent_path() / "share/grainlab/plot/grainlab_plot.py");
+  candidates.push_back(fs::path(GRAINLAB_SOURCE_DIR) / "apps/plot/grainlab_plot.py");
+  for (auto& c : candidates)
+    if (fs::exists(c)) return c.string();
+  std::string tried;
+  for (auto& c : candidates) tried += "\n  " + c.string();
+  throw RunError("grainlab_plot.py not found; looked in:" + tried);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"grainlab: CFD-DEM virtual laboratory tests on granular soils", "grainlab"};
+  app.set_version_flag("--version", std::string("grainlab ") + kVersion + " (git " + git_revision() +
+                                        ", plugin ABI " + std::to_string(kAbiVersion) + ")");
+  app.require_subcommand(1);
+
+  std::string file, out_dir = "out", resume, in_path, out_path;
+  std::vector<std::string> sets, plot_files;
+  int threads = 0;
+  bool quiet = false, as_json = false, as_markdown = false, print = false;
+
+  auto* run = app.add_subcommand("run", "run an experiment (JSON or XML), writing results into --out");
+  run->add_option("file", file, "experiment document (.json or .xml)")->required();
+  run->add_option("--out,-o", out_dir, "output directory (results.h5, checkpoints, log)")->capture_default_str();
+  run->add_option("--set,-s", sets, "override a value: /json/pointer=value (repeatable)");
+  run->add_option("--threads,-j", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::NonNegativeNumber);
+  run->add_option("--resume", resume, "checkpoint file to resume from");
+  run->add_flag("--quiet,-q", quiet, "no progress output");
+
+  auto* validate = app.add_subcommand("validate", "check an experiment against the schema and the plugins");
+  validate->add_option("file", file, "experiment document (.json or .xml)")->required();
+  validate->add_option("--set,-s", sets, "override a value: /json/pointer=value (repeatable)");
+  validate->add_flag("--print", print, "print the resolved document (defaults filled) as JSON");
+
+  auto* plugins = app.add_subcommand("plugins", "list the plugins found and their parameters");
+  auto* j = plugins->add_flag("--json", as_json, "JSON array, one object per plugin");
+  plugins->add_flag("--markdown", as_markdown, "Markdown (docs/plugins.md)")->excludes(j);
+
+  auto* schema_cmd = app.add_subcommand("schema", "print the experiment JSON schema (core layout + plugin params)");
+
+  auto* convert = app.add_subcommand("convert", "convert between the JSON and XML syntaxes (by extension)");
+  convert->add_option("in", in_path, "input .json or .xml")->required();
+  convert->add_option("out", out_path, "output .json or .xml")->required();
+
+  auto* plot = app.add_subcommand("plot", "make PNG plots from results.h5 files");
+  plot->add_option("files", plot_files, "results.h5 files")->required();
+  plot->add_option("--out,-o", out_dir, "directory for the PNG files")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);  // prints help, version or the usage error
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*run) {
+      const Registry& reg = default_registry();
+      json doc = resolve_experiment(file, sets, reg);
+      RunOptions opt;
+      opt.out_dir = out_dir;
+      opt.threads = threads;
+      opt.resume = resume;
+      opt.quiet = quiet;
+      run_experiment(doc, reg, opt);
+    } else if (*validate) {
+      json doc = resolve_experiment(file, sets, default_registry());
+      if (print) std::cout << to_json_text(doc);
+      else
+        std::cout << file << ": valid (" << doc["components"].size() << " components, " << doc["stages"].size()
+                  << " stages)\n";
+    } else if (*plugins) {
+      const Registry& reg = default_registry();
+      if (as_json) std::cout << cli::plugins_json(reg).dump(2) << "\n";
+      else if (as_markdown) std::cout << cli::plugins_markdown(reg);
+      else std::cout << cli::plugins_text(reg);
+    } else if (*schema_cmd) {
+      std::cout << experiment_schema(default_registry()).dump(2) << "\n";
+    } else if (*convert) {
+      json doc = load_document(in_path);
+      if (ends_with(out_path, ".xml")) write_text(out_path, json_to_xml(doc));
+      else if (ends_with(out_path, ".json")) write_text(out_path, to_json_text(doc));
+      else throw InputError(out_path + ": unknown output type; use a .json or .xml file name");
+    } else if (*plot) {
+      std::string script = plot_script();
+      std::vector<std::string> args = {"/usr/bin/python3", script};
+      args.insert(args.end(), plot_files.begin(), plot_files.end());
+      args.push_back("--out");
+      args.push_back(out_dir);
+      std::vector<char*> cargs;
+      for (auto& a : args) cargs.push_back(a.data());
+      cargs.push_back(nullptr);
+      std::cout.flush();
+      execv(cargs[0], cargs.data());
+      throw RunError(std::string("cannot start /usr/bin/python3: ") + std::strerror(errno));
+    }
+    return 0;
+  } catch (const InputError& e) {
+    for (auto& m : e.messages) std::cerr << "error: " << m << "\n";
+    return 2;
+  } catch (const PluginError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const RunError& e) {
+    std::cerr << "run failed: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "run failed: " << e.what() << "\n";
+    return 1;
+  }
+}

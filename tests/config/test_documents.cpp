@@ -1,0 +1,156 @@
+// The document model: JSON and XML syntaxes (lossless round trip), parse errors with
+// lines, and --set overrides.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <grainlab/errors.hpp>
+#include <grainlab/experiment.hpp>
+
+#include "test_util.hpp"
+
+using namespace grainlab;
+namespace fs = std::filesystem;
+
+namespace {
+#define EXPECT_HAS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+
+std::string input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Every JSON type and the texts that could be misread on the way back.
+json synthetic() {
+  return json::parse(R"({
+    "int": 3, "neg": -17, "zero": 0, "big": 18446744073709551615, "float": 1.0, "tiny": 1e-300,
+    "pi": 3.141592653589793, "fraction": 0.1, "t": true, "f": false, "nothing": null,
+    "empty_string": "", "space": " ", "padded": "  a  ", "numeric_text": "12", "float_text": "1.5e3",
+    "true_text": "true", "null_text": "null", "markup": "a<b & c>\"d\"", "lines": "one\ntwo\r\nthree",
+    "unicode": "σ' = σ − u", "key with spaces": 1, "1st": "digit key", "xmlish": 2, "": "empty key",
+    "entry": {"item": [1, 2]}, "slash/key": "x",
+    "empty_array": [], "empty_object": {}, "nested_empty": [[], {}, [[]]],
+    "numbers": [1, 2.5, -3e-5, 0], "mixed": [1, "a", null, true, {"k": [false]}],
+    "objects": [{"id": "a", "params": {}}, {"id": "b", "params": {"mu_s": 0.6}}],
+    "deep": {"a": {"b": {"c": {"d": [1, [2, [3]]]}}}}
+  })");
+}
+}  // namespace
+
+TEST(Documents, SyntheticRoundTripKeepsEveryType) {
+  json doc = synthetic();
+  std::string xml = json_to_xml(doc);
+  json back = xml_to_json(xml);
+  EXPECT_EQ(back, doc) << xml;
+  // types, not only values: 1.0 stays a float, 3 an integer, "12" a string
+  EXPECT_TRUE(back["float"].is_number_float());
+  EXPECT_TRUE(back["int"].is_number_integer());
+  EXPECT_TRUE(back["numeric_text"].is_string());
+  EXPECT_TRUE(back["nothing"].is_null());
+  EXPECT_EQ(back.dump(), doc.dump());  // byte-identical JSON
+  // and it reads like XML a person writes
+  EXPECT_HAS(xml, "<int>3</int>");
+  EXPECT_HAS(xml, "<numbers type=\"numbers\">1 2.5 -3e-05 0</numbers>");
+  EXPECT_HAS(xml, "<numeric_text type=\"string\">12</numeric_text>");
+  EXPECT_HAS(xml, "<entry key=\"key with spaces\">1</entry>");
+}
+
+TEST(Documents, EveryShippedExperimentRoundTrips) {
+  fs::path dir = fs::path(GRAINLAB_SOURCE_DIR) / "apps" / "experiments";
+  int n = 0;
+  if (fs::is_directory(dir))
+    for (auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() != ".json") continue;
+      json doc = load_document(e.path().string());
+      json back = xml_to_json(json_to_xml(doc), e.path().string());
+      EXPECT_EQ(back, doc) << e.path();
+      // and the other way: XML text -> JSON -> XML text is stable
+      EXPECT_EQ(json_to_xml(back), json_to_xml(doc));
+      ++n;
+    }
+  std::cout << "  round-tripped " << n << " experiment(s) from apps/experiments\n";
+}
+
+TEST(Documents, LoadsXmlFilesLikeJson) {
+  json doc = synthetic();
+  auto x = cfgtest::temp_file("doc.xml", json_to_xml(doc));
+  auto j = cfgtest::temp_file("doc.json", to_json_text(doc));
+  EXPECT_EQ(load_document(x), doc);
+  EXPECT_EQ(load_document(j), doc);
+}
+
+TEST(Documents, HandWrittenXml) {
+  json d = xml_to_json(R"(<?xml version="1.0"?>
+<grainlab>
+  <experiment>demo</experiment>
+  <dem><dt>1e-6</dt><allow_unsafe_dt>false</allow_unsafe_dt></dem>
+  <gravity type="numbers">0 0 -9.81</gravity>
+  <components type="array">
+    <item><id>c</id><plugin>contact/hertz_mindlin</plugin><params type="object"/></item>
+  </components>
+</grainlab>)");
+  EXPECT_EQ(d["experiment"], "demo");
+  EXPECT_EQ(d["dem"]["dt"], 1e-6);
+  EXPECT_EQ(d["dem"]["allow_unsafe_dt"], false);
+  EXPECT_EQ(d["gravity"], json::array({0, 0, -9.81}));
+  EXPECT_EQ(d["components"][0]["params"], json::object());
+}
+
+TEST(Documents, JsonSyntaxErrorNamesFileAndLine) {
+  auto p = cfgtest::temp_file("bad.json", "{\n  \"experiment\": \"x\",\n  \"dem\": {\"dt\": 1e-6,}\n}\n");
+  std::string e = input_error([&] { load_document(p); });
+  EXPECT_HAS(e, p + ":3:");
+  EXPECT_HAS(e, "invalid JSON");
+  EXPECT_HAS(input_error([] { load_document("/nonexistent/x.json"); }), "cannot open");
+  auto y = cfgtest::temp_file("doc.yaml", "a: 1");
+  EXPECT_HAS(input_error([&] { load_document(y); }), "expected a .json or .xml file");
+}
+
+TEST(Documents, XmlErrorsNameTheLine) {
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab>\n<a>1</b>\n</grainlab>", "f.xml"); }), "f.xml:2: invalid XML");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab>\n\n<a unit=\"m\">1</a></grainlab>", "f.xml"); }),
+             "f.xml:3: <a>: unexpected attribute 'unit'");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab><a>1</a>\n<a>2</a></grainlab>", "f.xml"); }),
+             "f.xml:2: <a>: key 'a' appears twice");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab><v type=\"numbers\">1 x</v></grainlab>", "f.xml"); }),
+             "'x' is not a number");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab><v type=\"array\"><x>1</x></v></grainlab>", "f.xml"); }),
+             "array elements must be <item>");
+  EXPECT_HAS(input_error([] { xml_to_json("<experiment/>", "f.xml"); }), "root element must be <grainlab>");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab><a type=\"float\">1</a></grainlab>", "f.xml"); }),
+             "unknown type 'float'");
+}
+
+TEST(Overrides, SetsValuesByPointer) {
+  json d = {{"dem", {{"dt", 1e-6}}}, {"components", {{{"id", "a"}, {"params", {{"mu_s", 0.5}}}}}},
+            {"stages", {{{"name", "s"}, {"components", {"a"}}}}}};
+  apply_override(d, "/dem/dt=2e-6");
+  EXPECT_EQ(d["dem"]["dt"], 2e-6);
+  apply_override(d, "/components/0/params/mu_s=0.3");
+  EXPECT_EQ(d["components"][0]["params"]["mu_s"], 0.3);
+  apply_override(d, "/components/0/params/mode=exact");  // not JSON: a plain string
+  EXPECT_EQ(d["components"][0]["params"]["mode"], "exact");
+  apply_override(d, "/components/0/params/v=[1,2,3]");
+  EXPECT_EQ(d["components"][0]["params"]["v"], json::array({1, 2, 3}));
+  apply_override(d, "/components/0/params/flag=true");
+  EXPECT_EQ(d["components"][0]["params"]["flag"], true);
+  apply_override(d, "/stages/0/components/-=b");
+  EXPECT_EQ(d["stages"][0]["components"], json::array({"a", "b"}));
+  apply_override(d, "/stages/0/components/0=\"c\"");
+  EXPECT_EQ(d["stages"][0]["components"][0], "c");
+  apply_override(d, "/experiment=a=b");  // only the first '=' splits
+  EXPECT_EQ(d["experiment"], "a=b");
+}
+
+TEST(Overrides, ErrorsNameThePointer) {
+  json d = {{"dem", {{"dt", 1e-6}}}, {"list", {1, 2}}};
+  EXPECT_HAS(input_error([&] { apply_override(d, "/solver/tol=1"); }), "--set /solver/tol=1: /solver does not exist");
+  EXPECT_HAS(input_error([&] { apply_override(d, "/list/5=1"); }), "/list is an array of 2 elements");
+  EXPECT_HAS(input_error([&] { apply_override(d, "/dem/dt/x=1"); }), "/dem/dt is a number");
+  EXPECT_HAS(input_error([&] { apply_override(d, "dem/dt=1"); }), "is not a JSON pointer");
+  EXPECT_HAS(input_error([&] { apply_override(d, "/dem/dt"); }), "expected /json/pointer=value");
+  EXPECT_EQ(d["dem"]["dt"], 1e-6);  // failed overrides change nothing
+}

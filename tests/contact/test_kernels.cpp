@@ -1,0 +1,245 @@
+// Contact kernels on hand-made batches (no engine): exact values of one evaluation,
+// history reset and rotation, error messages, thread independence, time-step estimates,
+// and the linear spring-dashpot's restitution and duration.
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+
+#include "contact_fixture.hpp"
+
+namespace {
+
+using grainlab::ContactBatch;
+
+// Flat arrays behind a ContactBatch.
+struct Owned {
+  std::size_t n;
+  std::vector<std::uint32_t> i, j;
+  std::vector<std::uint16_t> pt;
+  std::vector<double> nx, ny, nz, ov, reff, meff, vx, vy, vz, wx, wy, wz;
+  std::vector<double> fn, ftx, fty, ftz, mx, my, mz, kn;
+  std::vector<std::vector<double>> hist;
+  explicit Owned(std::size_t n_, std::size_t cols = 6)
+      : n(n_), i(n_), j(n_), pt(n_, 0), nx(n_), ny(n_), nz(n_, 1), ov(n_), reff(n_, 5e-4),
+        meff(n_, 1e-5), vx(n_), vy(n_), vz(n_), wx(n_), wy(n_), wz(n_), fn(n_), ftx(n_),
+        fty(n_), ftz(n_), mx(n_), my(n_), mz(n_), kn(n_), hist(cols, std::vector<double>(n_)) {}
+  ContactBatch bind(const grainlab::Particles* p, double dt, std::size_t nmat = 1) {
+    ContactBatch b;
+    b.n = n; b.dt = dt; b.n_materials = nmat; b.particles = p;
+    b.i = i; b.j = j; b.pair_type = pt;
+    b.nx = nx; b.ny = ny; b.nz = nz; b.overlap = ov; b.reff = reff; b.meff = meff;
+    b.vx = vx; b.vy = vy; b.vz = vz; b.wrx = wx; b.wry = wy; b.wrz = wz;
+    b.fn = fn; b.ftx = ftx; b.fty = fty; b.ftz = ftz; b.mx = mx; b.my = my; b.mz = mz; b.kn = kn;
+    for (auto& h : hist) b.history.emplace_back(h);
+    return b;
+  }
+  void zero_outputs() {
+    for (auto* v : {&fn, &ftx, &fty, &ftz, &mx, &my, &mz, &kn}) std::fill(v->begin(), v->end(), 0.0);
+  }
+};
+
+const ct::json kSand = {{"E", 1e8}, {"nu", 0.3}, {"restitution", 0.5}, {"mu_s", 0.4},
+                        {"mu_r", 0.3}, {"eta_r", 0.2}, {"beta_r", 0.3}};
+
+TEST(Kernels, OneHertzEvaluationIsExact) {
+  ct::Scene sc;
+  sc.material("sand", kSand);
+  sc.material("wall", {{"E", 2e8}, {"nu", 0.25}, {"restitution", 0.8}, {"mu_s", 0.0},
+                       {"mu_r", 0.0}, {"eta_r", 0.0}});
+  auto hm = ct::make_model("contact/hertz_mindlin", ct::json::object(), sc.s);
+  hm.m->materials_changed(sc.s.materials, sc.s.walls);
+  Owned o(3);
+  o.pt = {0, 1, 0};            // sand-sand, sand-wall, sand-sand
+  o.ov = {1e-6, 1e-6, -1e-7};  // the third is not touching and holds stale history
+  o.vz = {-0.1, -0.1, 0};
+  o.vx = {1e-3, 1e-3, 0};
+  o.hist[0][2] = 1e-7;
+  auto b = o.bind(&sc.s.particles, 1e-7, 2);
+  hm.m->compute(b, 0);
+  const double Es = ct::e_star(1e8, 0.3, 1e8, 0.3);
+  const double knx = 4.0 / 3.0 * Es * std::sqrt(5e-4 * 1e-6);
+  EXPECT_DOUBLE_EQ(o.kn[0], knx);
+  const double le = std::log(0.5), beta = le / std::sqrt(le * le + M_PI * M_PI);
+  const double gn = -2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2 * Es * std::sqrt(5e-4 * 1e-6) * 1e-5);
+  EXPECT_NEAR(o.fn[0], knx * 1e-6 + gn * 0.1, 1e-12 * o.fn[0]);
+  // sand-wall: mu_s = sqrt(0.4 * 0) = 0, so no tangential force; E* from both materials
+  EXPECT_DOUBLE_EQ(o.kn[1], 4.0 / 3.0 * ct::e_star(1e8, 0.3, 2e8, 0.25) * std::sqrt(5e-10));
+  EXPECT_EQ(o.ftx[1], 0.0);
+  EXPECT_NE(o.ftx[0], 0.0);
+  // not touching: no force, kn = 0, spring released
+  EXPECT_EQ(o.fn[2], 0.0);
+  EXPECT_EQ(o.kn[2], 0.0);
+  EXPECT_EQ(o.hist[0][2], 0.0);
+}
+
+TEST(Kernels, HistoryRotationProjectOrRescale) {
+  // A spring of 1e-8 m along x, the contact plane tilted by 30 degrees, no sliding
+  // (mu large), no relative motion: LIGGGHTS projects (length x cos 30), the rescale
+  // option keeps the length.
+  for (const char* mode : {"project", "project_rescale"}) {
+    ct::Scene sc;
+    ct::json sand = kSand;
+    sand["mu_s"] = 10.0;
+    sc.material("sand", sand);
+    auto hm = ct::make_model("contact/hertz_mindlin", {{"history_rotation", mode}}, sc.s);
+    hm.m->materials_changed(sc.s.materials, sc.s.walls);
+    Owned o(1);
+    const double th = M_PI / 6;
+    o.nx = {std::sin(th)}; o.nz = {std::cos(th)}; o.ov = {1e-6};
+    o.hist[0][0] = 1e-8;
+    auto b = o.bind(&sc.s.particles, 1e-7);
+    hm.m->compute(b, 0);
+    const double len = std::hypot(o.hist[0][0], o.hist[1][0], o.hist[2][0]);
+    const double dot = o.hist[0][0] * o.nx[0] + o.hist[2][0] * o.nz[0];
+    EXPECT_NEAR(dot, 0.0, 1e-22);  // in the tangent plane
+    EXPECT_NEAR(len, std::string(mode) == "project" ? 1e-8 * std::cos(th) : 1e-8, 1e-20) << mode;
+  }
+}
+
+TEST(Kernels, MaterialErrorsNameThePointer) {
+  ct::Scene sc;
+  sc.material("sand", {{"E", 1e8}, {"nu", 0.3}, {"restitution", 0.5}});
+  auto hm = ct::make_model("contact/hertz_mindlin", ct::json::object(), sc.s);
+  try {
+    hm.m->materials_changed(sc.s.materials, sc.s.walls);
+    FAIL();
+  } catch (const grainlab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/materials/sand/mu_s"), std::string::npos) << e.what();
+  }
+  sc.s.materials.props[0]["mu_s"] = 0.5;
+  sc.s.materials.props[0]["restitution"] = 0.0;  // ln 0: no finite damping
+  try {
+    hm.m->materials_changed(sc.s.materials, sc.s.walls);
+    FAIL();
+  } catch (const grainlab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/materials/sand/restitution"), std::string::npos);
+  }
+  auto ep = ct::make_model("contact/epsd_rolling", {{"stiffness", "epsd3"}}, sc.s);
+  sc.s.materials.props[0]["restitution"] = 0.5;
+  sc.s.materials.props[0]["mu_r"] = 0.3;
+  sc.s.materials.props[0]["eta_r"] = 0.1;
+  try {  // epsd3 needs beta_r
+    ep.m->materials_changed(sc.s.materials, sc.s.walls);
+    FAIL();
+  } catch (const grainlab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/materials/sand/beta_r"), std::string::npos);
+  }
+}
+
+TEST(Kernels, RollingStiffnessSettings) {
+  // k_r / (k_n R*^2): epsd 2.25 mu_r^2, epsd3 beta_r mu_r^2, coefficient c_r. Recovered from
+  // one step of the spring: M = k_r w dt.
+  ct::Scene sc;
+  sc.material("sand", kSand);
+  sc.sphere(0, {0, 0, 0}, 1e-3, 2500, 0);
+  sc.sphere(1, {2e-3, 0, 0}, 1e-3, 2500, 0);
+  auto ratio = [&](ct::json p) {
+    auto ep = ct::make_model("contact/epsd_rolling", p, sc.s);
+    ep.m->materials_changed(sc.s.materials, sc.s.walls);
+    Owned o(1);
+    o.i = {0}; o.j = {1}; o.ov = {1e-6}; o.reff = {5e-4};
+    o.kn = {1000.0}; o.fn = {1.0};  // as if written by a normal model
+    o.wx = {1e-3};                   // rolling, tiny: below mobilisation
+    auto b = o.bind(&sc.s.particles, 1e-6);
+    ep.m->compute(b, 0);
+    return o.hist[0][0] / (1e-3 * 1e-6) / (1000.0 * 5e-4 * 5e-4);
+  };
+  EXPECT_NEAR(ratio({{"stiffness", "epsd"}}), 2.25 * 0.09, 1e-12);
+  EXPECT_NEAR(ratio({{"stiffness", "epsd3"}}), 0.3 * 0.09, 1e-12);
+  EXPECT_NEAR(ratio({{"stiffness", "coefficient"}, {"c_r", 0.3}}), 0.3, 1e-12);
+}
+
+TEST(Kernels, ThreadCountDoesNotChangeResults) {
+  // Each contact is independent, so 1 and 2 threads must agree bitwise.
+  ct::Scene sc;
+  sc.material("sand", kSand);
+  const std::size_t n = 20000;
+  for (std::size_t a = 0; a < 2 * n; ++a) sc.sphere(a, {0, 0, 0}, 1e-3, 2500, 0);
+  auto hm = ct::make_model("contact/hertz_mindlin", ct::json::object(), sc.s);
+  auto ep = ct::make_model("contact/epsd_rolling", ct::json::object(), sc.s);
+  hm.m->materials_changed(sc.s.materials, sc.s.walls);
+  ep.m->materials_changed(sc.s.materials, sc.s.walls);
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Owned o(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      o.i[k] = 2 * k; o.j[k] = 2 * k + 1;
+      double x = u(rng), y = u(rng), z = u(rng), l = std::sqrt(x * x + y * y + z * z);
+      o.nx[k] = x / l; o.ny[k] = y / l; o.nz[k] = z / l;
+      o.ov[k] = 1e-6 * u(rng);
+      o.vx[k] = u(rng); o.vy[k] = u(rng); o.vz[k] = u(rng);
+      o.wx[k] = 100 * u(rng); o.wy[k] = 100 * u(rng); o.wz[k] = 100 * u(rng);
+      for (auto& h : o.hist) h[k] = 1e-7 * u(rng);
+    }
+    auto b = o.bind(&sc.s.particles, 1e-6);
+    for (int s = 0; s < 3; ++s) {
+      o.zero_outputs();
+      hm.m->compute(b, 0);
+      ep.m->compute(b, 3);
+    }
+    return o;
+  };
+  const Owned a = run(1), c = run(2);
+  omp_set_num_threads(1);
+  EXPECT_EQ(a.fn, c.fn);
+  EXPECT_EQ(a.ftx, c.ftx);
+  EXPECT_EQ(a.mz, c.mz);
+  EXPECT_EQ(a.hist, c.hist);
+}
+
+TEST(Kernels, CriticalTimeSteps) {
+  // The paper's smallest grain (Table 1): d = 0.75 mm, 2670 kg/m^3, E = 40 GPa, nu = 0.22.
+  ct::Scene sc;
+  sc.material("sand", {{"E", 4e10}, {"nu", 0.22}, {"restitution", 0.87}, {"mu_s", 0.6}});
+  const double r = 0.375e-3, rho = 2670;
+  sc.sphere(0, {0, 0, 0}, r, rho, 0);
+  sc.sphere(1, {0.01, 0, 0}, 1.25e-3, rho, 0, {0.5, 0, 0});
+  auto hm = ct::make_model("contact/hertz_mindlin", ct::json::object(), sc.s);
+  hm.m->materials_changed(sc.s.materials, sc.s.walls);
+  const auto est = hm.m->critical_time_steps(sc.s);
+  ASSERT_EQ(est.size(), 2u);
+  const double G = 4e10 / (2 * 1.22);
+  const double ray = M_PI * r * std::sqrt(rho / G) / (0.1631 * 0.22 + 0.8766);
+  EXPECT_EQ(est[0].name, "Rayleigh");
+  EXPECT_NEAR(est[0].dt / ray, 1.0, 1e-12);
+  EXPECT_NEAR(est[0].dt, 5.2e-7, 0.05e-7);  // the paper's dt = 1e-7 s is 0.19 of it
+  // Hertz: two smallest grains head-on at 2 x 0.5 m/s (the floor, 1 m/s, is not binding)
+  const double m = ct::sphere_mass(r, rho), Es = ct::e_star(4e10, 0.22, 4e10, 0.22);
+  const double th = 2.87 * std::pow((m / 2) * (m / 2) / (r / 2 * Es * Es * 1.0), 0.2);
+  EXPECT_EQ(est[1].name, "Hertz");
+  EXPECT_NEAR(est[1].dt / th, 1.0, 1e-12);
+  // consistent with the analytic duration (2.87 is its rounded constant)
+  EXPECT_NEAR(est[1].dt / ct::hertz_impact(m / 2, r / 2, Es, 1.0).t_c, 1.0, 2e-3);
+}
+
+TEST(LinearSpringDashpot, RestitutionAndDurationAreExact) {
+  // Linear oscillator: t_c = pi / (w0 sqrt(1 - zeta^2)), e = exp(-pi zeta / sqrt(1-zeta^2))
+  // with w0 = sqrt(k / m*), zeta = -beta. Tolerance 2e-3 at 2000 steps per contact.
+  for (double e : {0.3, 0.87}) {
+    ct::Scene sc;
+    const auto sand = sc.material("sand", {{"E", 1e8}, {"nu", 0.3}, {"restitution", e},
+                                           {"mu_s", 0.3}});
+    const double R = 1e-3, v = 0.5, kn = 2e3;
+    sc.sphere(1, {0, 0, R + 1e-6}, R, 2500, sand, {0.0, 0, -v});
+    sc.wall("floor", {0, 0, 1}, 0.0, sand);
+    sc.add_model("contact/linear_spring_dashpot", {{"kn", kn}});
+    const double m = ct::sphere_mass(R, 2500);
+    const double le = std::log(e), zeta = -le / std::sqrt(le * le + M_PI * M_PI);
+    const double tc = M_PI / (std::sqrt(kn / m) * std::sqrt(1 - zeta * zeta));
+    sc.start(tc / 2000);
+    const auto est = sc.models[0].m->critical_time_steps(sc.s);
+    ASSERT_EQ(est.size(), 1u);
+    EXPECT_NEAR(est[0].dt, std::sqrt(m / kn), 1e-15);
+    auto& P = sc.s.particles;
+    const auto c = ct::collide(sc, [&] { return R - P.z[0]; }, [&] { return 0.0; }, 20000);
+    ASSERT_TRUE(c.ended);
+    std::printf("linear e %.2f: achieved %.5f, t_c %.4e vs %.4e\n", e, P.vz[0] / v, c.t_c, tc);
+    EXPECT_NEAR(P.vz[0] / v, e, 2e-3);
+    EXPECT_NEAR(c.t_c / tc, 1.0, 2e-3);
+  }
+}
+
+}  // namespace

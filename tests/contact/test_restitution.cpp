@@ -1,0 +1,82 @@
+// Restitution of a damped Hertz contact (sphere on a wall), both normal-force options.
+// limit_force off (LIGGGHTS default): the rebound/impact speed ratio equals the input e
+// (the damping gamma_n ~ d^(1/4) makes e speed-independent, and -2 sqrt(5/6) beta gives
+// exactly e when the force may turn attractive; an RK4 solution agrees to 1e-8).
+// limit_force on: the contact ends when F_n first reaches 0, before the overlap closes, so
+// less energy is lost: the expected values come from an independent RK4 solution of the
+// same ODE below (0.397, 0.550, 0.873, 0.951 for e = 0.3, 0.5, 0.87, 0.95).
+#include <cmath>
+#include <cstdio>
+
+#include "contact_fixture.hpp"
+
+namespace {
+
+constexpr double R = 1e-3, rho = 2500, v = 0.5;
+
+// Nondimensional m x'' = -(x^1.5 + c x^0.25 x') (m = K = v0 = 1), c from e as in
+// hertz_mindlin; returns the rebound speed. limit: force clipped at 0 and contact over
+// once the clipped force vanishes while separating.
+double rk4_restitution(double e, bool limit) {
+  const double le = std::log(e), beta = le / std::sqrt(le * le + M_PI * M_PI);
+  const double c = -2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2 * 0.75);  // E* sqrt(R) = 0.75 K
+  auto acc = [&](double x, double u) {
+    if (x <= 0) return 0.0;
+    double F = std::pow(x, 1.5) + c * std::pow(x, 0.25) * u;
+    if (limit && F < 0) F = 0;
+    return -F;
+  };
+  double x = 0, u = 1;
+  const double h = 2e-5;
+  for (long k = 1;; ++k) {
+    const double k1x = u, k1u = acc(x, u);
+    const double k2x = u + 0.5 * h * k1u, k2u = acc(x + 0.5 * h * k1x, u + 0.5 * h * k1u);
+    const double k3x = u + 0.5 * h * k2u, k3u = acc(x + 0.5 * h * k2x, u + 0.5 * h * k2u);
+    const double k4x = u + h * k3u, k4u = acc(x + h * k3x, u + h * k3u);
+    x += h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    u += h / 6 * (k1u + 2 * k2u + 2 * k3u + k4u);
+    if (k > 5 && (x <= 0 || (limit && u < 0 && acc(x, u) == 0))) return -u;
+  }
+}
+
+double achieved(double e, bool limit) {
+  ct::Scene sc;
+  const auto sand = sc.material(
+      "sand", {{"E", 1e8}, {"nu", 0.3}, {"restitution", e}, {"mu_s", 0.0}});
+  sc.sphere(1, {0, 0, R + 1e-6}, R, rho, sand, {0, 0, -v});
+  sc.wall("floor", {0, 0, 1}, 0.0, sand);
+  sc.add_model("contact/hertz_mindlin", {{"limit_force", limit}});
+  const double m = ct::sphere_mass(R, rho);
+  const auto h = ct::hertz_impact(m, R, ct::e_star(1e8, 0.3, 1e8, 0.3), v);
+  sc.start(h.t_c / 2000);
+  auto& P = sc.s.particles;
+  const auto c = ct::collide(sc, [&] { return R - P.z[0]; }, [&] { return 0.0; }, 20000);
+  EXPECT_TRUE(c.ended);
+  return P.vz[0] / v;
+}
+
+TEST(Restitution, AttractionAllowedGivesInputE) {
+  for (double e : {0.3, 0.5, 0.87, 0.95}) {
+    const double got = achieved(e, false);
+    std::printf("limit_force off: e = %.2f achieved %.5f (RK4 %.5f)\n", e, got,
+                rk4_restitution(e, false));
+    // 2e-3: velocity Verlet with a velocity-dependent force at 2000 steps per contact
+    EXPECT_NEAR(got, e, 2e-3) << "e = " << e;
+  }
+}
+
+TEST(Restitution, ClippedForceGivesHigherE) {
+  for (double e : {0.3, 0.5, 0.87, 0.95}) {
+    const double got = achieved(e, true), ref = rk4_restitution(e, true);
+    std::printf("limit_force on:  e = %.2f achieved %.5f (RK4 %.5f)\n", e, got, ref);
+    EXPECT_GT(got, e) << "clipping must lose less energy, e = " << e;
+    // 5e-4: below the smallest excess over e (0.0005 at e = 0.95), above the time-step
+    // error (~1e-4 at 2000 steps per contact)
+    EXPECT_NEAR(got, ref, 5e-4) << "e = " << e;
+  }
+  const double half = achieved(0.5, true);  // physics.md: about 0.55 for e = 0.5
+  EXPECT_GT(half, 0.54);
+  EXPECT_LT(half, 0.56);
+}
+
+}  // namespace

@@ -1,0 +1,1 @@
+grainlab_add_test(engine_tests SOURCES test_engine.cpp test_scheduler.cpp test_input_errors.cpp engine_fixture.cpp)

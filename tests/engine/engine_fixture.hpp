@@ -1,0 +1,26 @@
+#pragma once
+// Small scenes for the engine and scheduler tests, with the real plugins from the build.
+#include <memory>
+#include <random>
+
+#include "grainlab/dem_engine.hpp"
+#include "grainlab/registry.hpp"
+
+namespace grainlab::test {
+
+Registry& registry();  // the build tree's plugins
+
+// A material table with the bench's sand (E low so dt can be large).
+void add_sand(SimState& s, double E = 1e7, double mu_s = 0.5);
+// n random non-overlapping spheres (radius r0 +- 20 %) in [0, L]^3, random velocities.
+void random_cloud(SimState& s, int n, double L, double r0, double vmax, std::uint64_t seed);
+// Six walls of the cube [0, L]^3.
+void cube_walls(SimState& s, double L);
+
+struct Models {
+  std::unique_ptr<Component> hertz, rolling;
+  std::vector<ContactModel*> list() const;
+};
+Models make_models(SimState& s, bool rolling);
+
+}  // namespace grainlab::test

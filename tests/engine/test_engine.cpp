@@ -1,0 +1,181 @@
+// DEM engine behaviour: history across rebuilds and reordering, thread-count independence,
+// momentum conservation, blow-up diagnostics.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "engine_fixture.hpp"
+#include "grainlab/errors.hpp"
+
+using namespace grainlab;
+using namespace grainlab::test;
+
+namespace {
+
+// A compressed random cloud in a closed cube: many sliding contacts with live springs.
+struct Scene {
+  SimState s;
+  Models models;
+  std::unique_ptr<DemEngine> engine;
+  Scene(EngineOptions opt, int n = 300, bool rolling = true) {
+    add_sand(s, 1e8, 0.5);
+    random_cloud(s, n, 0.016, 1e-3, 1.0, 42);
+    cube_walls(s, 0.016);
+    s.dt = 2e-6;
+    models = make_models(s, rolling);
+    engine = std::make_unique<DemEngine>(s, opt);
+    engine->set_contact_models(models.list());
+    engine->setup_forces();
+  }
+  void run(int steps) {
+    for (int k = 0; k < steps; ++k) {
+      engine->step();
+      engine->check_health();
+    }
+  }
+  // state by global id (independent of the particles' order in memory)
+  std::vector<double> by_id() const {
+    const auto& P = s.particles;
+    std::vector<double> out(P.size() * 6);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+      const auto k = static_cast<std::size_t>(P.id[a] - 1) * 6;
+      out[k] = P.x[a]; out[k + 1] = P.y[a]; out[k + 2] = P.z[a];
+      out[k + 3] = P.wx[a]; out[k + 4] = P.wy[a]; out[k + 5] = P.wz[a];
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST(Engine, ResultsDoNotDependOnThreadCount) {
+  // Every reduction has a fixed order (pair loops independent, per-particle gather in pair
+  // order, serial wall sums): 1 and 2 threads must agree bit for bit.
+  EngineOptions opt;
+  omp_set_num_threads(1);
+  Scene a(opt);
+  a.run(400);
+  omp_set_num_threads(2);
+  Scene b(opt);
+  b.run(400);
+  ASSERT_GT(a.engine->stats().contacts, 15u);
+  const auto xa = a.by_id(), xb = b.by_id();
+  for (std::size_t k = 0; k < xa.size(); ++k) ASSERT_EQ(xa[k], xb[k]) << "entry " << k;
+}
+
+TEST(Engine, HistorySurvivesRebuildAndReorder) {
+  // Run A rebuilds only when the skin requires it and never sorts; run B rebuilds and
+  // re-sorts the particles every step. If a tangential or rolling spring were lost at a
+  // rebuild, B's trajectory would leave A's at the first rebuild by far more than
+  // round-off (the springs carry forces of order mu F_n). Only the summation order
+  // differs, so after 300 steps they agree to ~1e-12 relative; we allow 1e-9 of the box.
+  EngineOptions oa; oa.sort_every = 0;
+  EngineOptions ob; ob.sort_every = 1;
+  Scene a(oa), b(ob);
+  for (int k = 0; k < 300; ++k) {
+    a.engine->step();
+    b.engine->force_rebuild();
+    b.engine->step();
+  }
+  EXPECT_GT(b.engine->stats().sorts, 250);
+  const auto xa = a.by_id(), xb = b.by_id();
+  double worst = 0;
+  for (std::size_t k = 0; k < xa.size(); k += 6)
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(xa[k + c] - xb[k + c]));
+  EXPECT_LT(worst, 0.016 * 1e-9);
+
+  // Control: clearing the history at each rebuild must make a visible difference, or the
+  // test above could not fail.
+  Scene c(oa);
+  for (int k = 0; k < 300; ++k) {
+    c.engine->step();
+    for (auto& col : c.s.pp.history) std::fill(col.begin(), col.end(), 0.0);
+  }
+  const auto xc = c.by_id();
+  double diff = 0;
+  for (std::size_t k = 0; k < xa.size(); k += 6)
+    for (int q = 0; q < 3; ++q) diff = std::max(diff, std::abs(xa[k + q] - xc[k + q]));
+  EXPECT_GT(diff, 1e3 * worst + 1e-12);
+}
+
+TEST(Engine, PairForcesConserveMomentum) {
+  // No walls, no gravity: particle-particle forces are equal and opposite, so total
+  // momentum stays at its initial value to round-off (relative 1e-12 of sum |p|).
+  SimState s;
+  add_sand(s, 1e8, 0.5);
+  random_cloud(s, 200, 0.016, 1e-3, 1.0, 7);
+  s.dt = 2e-6;
+  auto m = make_models(s, true);
+  DemEngine e(s, {});
+  e.set_contact_models(m.list());
+  e.setup_forces();
+  auto momentum = [&] {
+    std::array<double, 4> p{0, 0, 0, 0};
+    for (std::size_t a = 0; a < s.particles.size(); ++a) {
+      p[0] += s.particles.mass[a] * s.particles.vx[a];
+      p[1] += s.particles.mass[a] * s.particles.vy[a];
+      p[2] += s.particles.mass[a] * s.particles.vz[a];
+      p[3] += s.particles.mass[a] * std::abs(s.particles.vx[a]) + s.particles.mass[a] * std::abs(s.particles.vy[a]);
+    }
+    return p;
+  };
+  const auto p0 = momentum();
+  std::size_t max_contacts = 0;
+  for (int k = 0; k < 600; ++k) {
+    e.step();
+    max_contacts = std::max(max_contacts, e.stats().contacts);
+  }
+  ASSERT_GT(max_contacts, 5u);
+  const auto p1 = momentum();
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(p1[c], p0[c], 1e-12 * p0[3]);
+  // the sum of all contact forces is zero at every step
+  double fx = 0, fy = 0, fz = 0, fabs = 0;
+  for (std::size_t a = 0; a < s.particles.size(); ++a) {
+    fx += s.particles.fx[a]; fy += s.particles.fy[a]; fz += s.particles.fz[a];
+    fabs += std::abs(s.particles.fx[a]) + std::abs(s.particles.fy[a]) + std::abs(s.particles.fz[a]);
+  }
+  EXPECT_NEAR(fx, 0, 1e-12 * fabs + 1e-300);
+  EXPECT_NEAR(fy, 0, 1e-12 * fabs + 1e-300);
+  EXPECT_NEAR(fz, 0, 1e-12 * fabs + 1e-300);
+}
+
+TEST(Engine, OverlapExplosionStopsWithDiagnostic) {
+  // Two spheres thrown at each other at 50 m/s with a soft material: the overlap passes
+  // 10 % of the radius and the run must stop naming the particle and the step.
+  SimState s;
+  add_sand(s, 1e5, 0.5);
+  s.particles.add(1, 0.0, 0, 0, 1e-3, 2670, 0, 25, 0, 0);
+  s.particles.add(2, 2.2e-3, 0, 0, 1e-3, 2670, 0, -25, 0, 0);
+  s.dt = 1e-6;
+  auto m = make_models(s, false);
+  DemEngine e(s, {});
+  e.set_contact_models(m.list());
+  e.setup_forces();
+  try {
+    for (int k = 0; k < 200; ++k) {
+      e.step();
+      e.check_health();
+    }
+    FAIL() << "no error raised";
+  } catch (const RunError& err) {
+    const std::string msg = err.what();
+    EXPECT_NE(msg.find("overlap explosion"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("particle id"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("step"), std::string::npos) << msg;
+  }
+}
+
+TEST(Engine, NonFiniteStateStopsWithDiagnostic) {
+  SimState s;
+  add_sand(s);
+  s.particles.add(1, 0.0, 0, 0, 1e-3, 2670, 0);
+  s.particles.vx[0] = std::nan("");
+  s.dt = 1e-6;
+  auto m = make_models(s, false);
+  DemEngine e(s, {});
+  e.set_contact_models(m.list());
+  e.setup_forces();
+  e.step();
+  EXPECT_THROW(e.check_health(), RunError);
+}

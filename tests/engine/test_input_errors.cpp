@@ -1,0 +1,90 @@
+// Bad input to the engine's side of a run: each gets a clear message naming its place.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "engine_fixture.hpp"
+#include "grainlab/errors.hpp"
+#include "grainlab/experiment.hpp"
+#include "grainlab/scheduler.hpp"
+
+using namespace grainlab;
+namespace fs = std::filesystem;
+
+namespace {
+
+json doc_with(const json& gen_params, double dt = 2e-6, double E = 1e7) {
+  json d = json::parse(R"({
+    "experiment": "errors",
+    "materials": {"sand": {"E": 1e7, "nu": 0.22, "density": 2670, "restitution": 0.5, "mu_s": 0.5}},
+    "walls": {"cuboid": {"lo": [0, 0, 0], "hi": [0.01, 0.01, 0.01], "material": "sand"}},
+    "dem": {"dt": 2e-6},
+    "components": [{"id": "gen", "plugin": "generator/random_loose"},
+                   {"id": "hertz", "plugin": "contact/hertz_mindlin"}],
+    "stages": [{"name": "s", "components": ["gen", "hertz"], "until": {"steps": 5}}]
+  })");
+  d["components"][0]["params"] = gen_params;
+  d["dem"]["dt"] = dt;
+  d["materials"]["sand"]["E"] = E;
+  return d;
+}
+
+std::string run_error(json doc) {
+  try {
+    auto errors = validate_experiment(doc, test::registry());
+    if (!errors.empty()) return InputError::join(errors);
+    RunOptions o;
+    o.out_dir = (fs::temp_directory_path() / ("grainlab_err_" + std::to_string(::getpid()))).string();
+    o.quiet = true;
+    run_experiment(doc, test::registry(), o);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(InputErrors, TimeStepAboveCriticalIsRefusedWithTheNumbers) {
+  // Rayleigh step for r = 0.5 mm, E = 4e10: ~6.9e-7 s; 1e-6 s is above 0.25 of it.
+  const auto msg = run_error(doc_with({{"count", 20}, {"psd", "uniform_1mm"}}, 1e-6, 4e10));
+  EXPECT_NE(msg.find("/dem/dt"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Rayleigh"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("allow_unsafe_dt"), std::string::npos) << msg;
+}
+
+TEST(InputErrors, BadPsdTableNamesTheParameter) {
+  const auto msg = run_error(doc_with({{"count", 20}, {"psd_table", {1e-3, 0, 0.9e-3, 100}}}));
+  EXPECT_NE(msg.find("/components/0/params/psd_table"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("increase"), std::string::npos) << msg;
+}
+
+TEST(InputErrors, TooManyParticlesForTheBoxSaysSo) {
+  const auto msg = run_error(doc_with({{"count", 2000}, {"psd", "uniform_1mm"}}));
+  EXPECT_NE(msg.find("/components/0/params/count"), std::string::npos) << msg;
+}
+
+namespace {
+std::string csv_error(const std::string& content) {
+  const auto path = fs::temp_directory_path() / ("grainlab_csv_" + std::to_string(::getpid()) + ".csv");
+  std::ofstream(path) << content;
+  json d = doc_with({});
+  d["components"][0] = {{"id", "gen"}, {"plugin", "generator/csv_import"},
+                        {"params", {{"file", path.string()}}}};
+  return run_error(d);
+}
+}  // namespace
+
+TEST(InputErrors, CsvWithMissingColumnsListsThem) {
+  const auto msg = csv_error("id,x,y,z,radius,density,vx,vy,vz\n1,0.005,0.005,0.005,0.0005,2670,0,0,0\n");
+  EXPECT_NE(msg.find("missing column(s) wx, wy, wz"), std::string::npos) << msg;
+}
+
+TEST(InputErrors, CsvParticleOutsideTheBoxIsNamed) {
+  const auto msg = csv_error(
+      "id,x,y,z,radius,density,vx,vy,vz,wx,wy,wz\n"
+      "1,0.005,0.005,0.005,0.0005,2670,0,0,0,0,0,0\n"
+      "7,0.005,0.02,0.005,0.0005,2670,0,0,0,0,0,0\n");
+  EXPECT_NE(msg.find(":3: particle 7 lies outside wall 'y_hi'"), std::string::npos) << msg;
+}

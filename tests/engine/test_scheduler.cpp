@@ -1,0 +1,106 @@
+// Scheduler: stages in order with their end conditions, checkpoints, restart equality.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "../../framework/src/scheduler/checkpoint.hpp"
+#include "engine_fixture.hpp"
+#include "grainlab/errors.hpp"
+#include "grainlab/experiment.hpp"
+#include "grainlab/scheduler.hpp"
+
+using namespace grainlab;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A 150-particle loose cloud in a closed cell, soft sand, three stages.
+json small_doc() {
+  return json::parse(R"({
+    "experiment": "scheduler_test",
+    "materials": {"sand": {"E": 1e7, "nu": 0.22, "density": 2670, "restitution": 0.5,
+                           "mu_s": 0.5, "mu_r": 0.35, "eta_r": 0.13},
+                  "wall": {"E": 1e7, "nu": 0.22, "density": 2670, "restitution": 0.5,
+                           "mu_s": 0.0, "mu_r": 0.0, "eta_r": 0.0}},
+    "walls": {"cuboid": {"lo": [0, 0, 0], "hi": [0.012, 0.012, 0.012], "material": "wall"}},
+    "gravity": [0, 0, -9.81],
+    "dem": {"dt": 2e-6},
+    "components": [
+      {"id": "gen", "plugin": "generator/random_loose",
+       "params": {"count": 150, "psd": "uniform_1mm", "seed": 3}},
+      {"id": "hertz", "plugin": "contact/hertz_mindlin"},
+      {"id": "rolling", "plugin": "contact/epsd_rolling"}
+    ],
+    "stages": [
+      {"name": "fall", "components": ["gen", "hertz"], "until": {"steps": 300}},
+      {"name": "settle", "components": ["hertz", "rolling"], "until": {"time": 1e-3}},
+      {"name": "calm", "components": ["hertz", "rolling"],
+       "until": {"any": [{"metric": "kinetic_energy", "below": 1e-30}, {"steps": 250}]}}
+    ]
+  })");
+}
+
+json run(json doc, const std::string& out, const std::string& resume = "") {
+  auto errors = validate_experiment(doc, test::registry());
+  EXPECT_TRUE(errors.empty()) << InputError::join(errors);
+  RunOptions o;
+  o.out_dir = out;
+  o.quiet = true;
+  o.resume = resume;
+  run_experiment(doc, test::registry(), o);
+  return doc;
+}
+
+fs::path tmpdir(const std::string& name) {
+  auto p = fs::temp_directory_path() / ("grainlab_sched_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+}  // namespace
+
+TEST(Scheduler, StagesRunInOrderWithTheirEndConditions) {
+  const auto out = tmpdir("order");
+  run(small_doc(), out.string());
+  const auto c0 = detail::read_checkpoint((out / "checkpoint_0_fall.cbor").string());
+  const auto c1 = detail::read_checkpoint((out / "checkpoint_1_settle.cbor").string());
+  const auto c2 = detail::read_checkpoint((out / "checkpoint_2_calm.cbor").string());
+  EXPECT_EQ(c0.at("step").get<long>(), 300);                // steps: exactly 300
+  EXPECT_EQ(c1.at("step").get<long>(), 300 + 500);          // time 1e-3 s at dt 2e-6: 500 steps
+  EXPECT_EQ(c2.at("step").get<long>(), 300 + 500 + 250);    // any(): the step bound fired first
+  EXPECT_EQ(c0.at("particles").at("id").size(), 150u);      // the generator ran once
+  EXPECT_EQ(c2.at("particles").at("id").size(), 150u);
+  EXPECT_TRUE(fs::exists(out / "results.h5"));
+}
+
+TEST(Scheduler, ResumedRunEqualsUninterruptedRun) {
+  // Every stage starts with a neighbour rebuild and a dt = 0 force evaluation, in both a
+  // continuous and a resumed run, so resuming from a stage-end checkpoint reproduces the
+  // uninterrupted run bit for bit.
+  const auto full = tmpdir("full"), part = tmpdir("part");
+  run(small_doc(), full.string());
+  json first = small_doc();
+  first["stages"].erase(2);
+  first["stages"].erase(1);
+  run(first, part.string());
+  run(small_doc(), part.string(), (part / "checkpoint_0_fall.cbor").string());
+  const auto a = detail::read_checkpoint((full / "checkpoint_2_calm.cbor").string());
+  const auto b = detail::read_checkpoint((part / "checkpoint_2_calm.cbor").string());
+  for (const char* k : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"})
+    EXPECT_EQ(a.at("particles").at(k), b.at("particles").at(k)) << k;
+  EXPECT_EQ(a.at("step"), b.at("step"));
+}
+
+TEST(Scheduler, MaxStepsWithoutTheConditionIsARunFailure) {
+  json doc = small_doc();
+  doc["stages"] = json::array({{{"name", "fall"}, {"components", {"gen", "hertz"}},
+                                {"until", {{"metric", "kinetic_energy"}, {"below", -1.0}}},
+                                {"max_steps", 50}}});
+  try {
+    run(doc, tmpdir("max").string());
+    FAIL() << "expected RunError";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("/stages/0/max_steps"), std::string::npos) << e.what();
+  }
+}
