@@ -38,13 +38,27 @@ TEST(Generated, RealPluginsArePresent) {
 TEST(Generated, CommittedSchemaMatchesThePlugins) {
   auto text = slurp(kSource / "schemas" / "experiment.schema.json");
   ASSERT_FALSE(text.empty()) << "schemas/experiment.schema.json is missing";
-  EXPECT_EQ(json::parse(text), experiment_schema(real_plugins()))
-      << "regenerate: grainlab schema > schemas/experiment.schema.json";
+  json committed = json::parse(text), generated = experiment_schema(real_plugins());
+  json patch = json::diff(committed, generated);  // what turns the committed into the generated
+  std::string first;
+  for (std::size_t i = 0; i < patch.size() && i < 5; ++i) first += "\n  " + patch[i].dump().substr(0, 300);
+  EXPECT_TRUE(patch.empty()) << patch.size() << " difference(s), first:" << first
+                             << "\nregenerate: grainlab schema > schemas/experiment.schema.json";
 }
 
 TEST(Generated, CommittedPluginDocsMatchThePlugins) {
-  EXPECT_EQ(slurp(kSource / "docs" / "plugins.md"), cli::plugins_markdown(real_plugins()))
-      << "regenerate: grainlab plugins --markdown > docs/plugins.md";
+  std::istringstream committed(slurp(kSource / "docs" / "plugins.md")), generated(cli::plugins_markdown(real_plugins()));
+  std::string a, b;
+  for (int line = 1;; ++line) {
+    bool more_a = static_cast<bool>(std::getline(committed, a)), more_b = static_cast<bool>(std::getline(generated, b));
+    if (!more_a && !more_b) break;
+    if (more_a != more_b || a != b) {
+      ADD_FAILURE() << "docs/plugins.md differs at line " << line << ":\n  committed: " << (more_a ? a : "(end)")
+                    << "\n  generated: " << (more_b ? b : "(end)")
+                    << "\nregenerate: grainlab plugins --markdown > docs/plugins.md";
+      break;
+    }
+  }
 }
 
 TEST(Generated, ShippedExperimentsValidate) {

@@ -9,6 +9,8 @@ target_include_directories(test_results SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${
 # Writes results.h5 files from closed-form curves through Hdf5Recorder for the plot test.
 add_executable(make_synthetic_results make_synthetic_results.cpp)
 target_link_libraries(make_synthetic_results PRIVATE grainlab_core)
+# ctest runs tests, not builds: building the tests builds the writer the scripts call.
+add_dependencies(test_results make_synthetic_results)
 
 set(GRAINLAB_SYSTEM_PYTHON /usr/bin/python3)  # Debian's: has matplotlib, h5py, numpy
 if(EXISTS ${GRAINLAB_SYSTEM_PYTHON})
@@ -18,8 +20,16 @@ if(EXISTS ${GRAINLAB_SYSTEM_PYTHON})
             --writer $<TARGET_FILE:make_synthetic_results>
             --work ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
   set_tests_properties(results_plot_script PROPERTIES TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
-  # ctest runs tests, not builds: make sure the writer exists when the tests are built.
-  add_dependencies(test_results make_synthetic_results)
 else()
   message(STATUS "results_plot_script test skipped: ${GRAINLAB_SYSTEM_PYTHON} not found")
+endif()
+
+# ParaView's XDMF 3 reader on snapshots.xdmf, when ParaView is installed (optional).
+find_program(GRAINLAB_PVPYTHON pvpython)
+if(GRAINLAB_PVPYTHON)
+  add_test(NAME results_xdmf_paraview
+    COMMAND ${GRAINLAB_PVPYTHON} --force-offscreen-rendering
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_xdmf_paraview.py
+            $<TARGET_FILE:make_synthetic_results> ${CMAKE_CURRENT_BINARY_DIR}/xdmf_paraview)
+  set_tests_properties(results_xdmf_paraview PROPERTIES TIMEOUT 120)
 endif()

@@ -251,23 +251,46 @@ struct DemEngine::Impl {
   }
 
   // ---------------------------------------------------------------- forces
+  // Per-step packed copy of what the pair loop reads of each particle (position, radius,
+  // velocity, mass, spin): a partner j then costs 1-2 cache lines instead of 13 arrays.
+  static constexpr int kPart = 12;
+  std::vector<double> pk;
+
+  void pack_particles() {
+    const Particles& P = s.particles;
+    const std::size_t n = P.size();
+    pk.resize(n * kPart);
+    double* o = pk.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
+      double* q = o + a * kPart;
+      q[0] = P.x[a]; q[1] = P.y[a]; q[2] = P.z[a]; q[3] = P.radius[a];
+      q[4] = P.vx[a]; q[5] = P.vy[a]; q[6] = P.vz[a]; q[7] = P.mass[a];
+      q[8] = P.wx[a]; q[9] = P.wy[a]; q[10] = P.wz[a]; q[11] = 0;
+    }
+  }
+
   void geometry() {
     const Particles& P = s.particles;
+    pack_particles();
+    const double* K = pk.data();
     const std::size_t np = pp.size();
     double worst = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
     for (std::size_t k = 0; k < np; ++k) {
-      const std::uint32_t a = pp.i[k], b = pp.j[k];
-      const double ex = P.x[a] - P.x[b], ey = P.y[a] - P.y[b], ez = P.z[a] - P.z[b];
+      const double* A = K + std::size_t(pp.i[k]) * kPart;
+      const double* B = K + std::size_t(pp.j[k]) * kPart;
+      const double ex = A[0] - B[0], ey = A[1] - B[1], ez = A[2] - B[2];
       const double r2 = ex * ex + ey * ey + ez * ez;
-      const double ra = P.radius[a], rb = P.radius[b];
+      const double ra = A[3], rb = B[3];
       const double sum = ra + rb;
-      pp.fn[k] = pp.ftx[k] = pp.fty[k] = pp.ftz[k] = 0;
-      pp.mx[k] = pp.my[k] = pp.mz[k] = pp.kn[k] = 0;
       if (r2 >= sum * sum) {
-        pp.overlap[k] = sum - std::sqrt(r2);
+        // Not touching: only the (negative) overlap is meaningful; outputs are never read.
+        pp.overlap[k] = -1.0;
         continue;
       }
+      pp.fn[k] = pp.ftx[k] = pp.fty[k] = pp.ftz[k] = 0;
+      pp.mx[k] = pp.my[k] = pp.mz[k] = pp.kn[k] = 0;
       const double r = std::sqrt(r2), inv = 1.0 / r;
       const double nx = ex * inv, ny = ey * inv, nz = ez * inv;
       const double ov = sum - r;
@@ -275,17 +298,17 @@ struct DemEngine::Impl {
       pp.overlap[k] = ov;
       pp.nx[k] = nx; pp.ny[k] = ny; pp.nz[k] = nz;
       pp.reff[k] = ra * rb / sum;
-      pp.meff[k] = P.mass[a] * P.mass[b] / (P.mass[a] + P.mass[b]);
+      pp.meff[k] = A[7] * B[7] / (A[7] + B[7]);
       // v_c = v_a - v_b - (R_a w_a + R_b w_b) x n
-      const double cx = ra * P.wx[a] + rb * P.wx[b];
-      const double cy = ra * P.wy[a] + rb * P.wy[b];
-      const double cz = ra * P.wz[a] + rb * P.wz[b];
-      pp.vx[k] = P.vx[a] - P.vx[b] - (cy * nz - cz * ny);
-      pp.vy[k] = P.vy[a] - P.vy[b] - (cz * nx - cx * nz);
-      pp.vz[k] = P.vz[a] - P.vz[b] - (cx * ny - cy * nx);
-      pp.wrx[k] = P.wx[a] - P.wx[b];
-      pp.wry[k] = P.wy[a] - P.wy[b];
-      pp.wrz[k] = P.wz[a] - P.wz[b];
+      const double cx = ra * A[8] + rb * B[8];
+      const double cy = ra * A[9] + rb * B[9];
+      const double cz = ra * A[10] + rb * B[10];
+      pp.vx[k] = A[4] - B[4] - (cy * nz - cz * ny);
+      pp.vy[k] = A[5] - B[5] - (cz * nx - cx * nz);
+      pp.vz[k] = A[6] - B[6] - (cx * ny - cy * nx);
+      pp.wrx[k] = A[8] - B[8];
+      pp.wry[k] = A[9] - B[9];
+      pp.wrz[k] = A[10] - B[10];
     }
     const auto& W = s.walls.list;
     const std::size_t nw = pw.size();
@@ -296,11 +319,11 @@ struct DemEngine::Impl {
       const double nx = w.n[0], ny = w.n[1], nz = w.n[2];
       const double d = nx * P.x[a] + ny * P.y[a] + nz * P.z[a] - w.offset;
       const double ra = P.radius[a];
-      pw.fn[k] = pw.ftx[k] = pw.fty[k] = pw.ftz[k] = 0;
-      pw.mx[k] = pw.my[k] = pw.mz[k] = pw.kn[k] = 0;
       const double ov = ra - d;
       pw.overlap[k] = ov;
       if (ov <= 0) continue;
+      pw.fn[k] = pw.ftx[k] = pw.fty[k] = pw.ftz[k] = 0;
+      pw.mx[k] = pw.my[k] = pw.mz[k] = pw.kn[k] = 0;
       worst = std::max(worst, ov / ra);
       pw.nx[k] = nx; pw.ny[k] = ny; pw.nz[k] = nz;
       pw.reff[k] = ra;
@@ -336,36 +359,55 @@ struct DemEngine::Impl {
     s.pw.wall = true;
   }
 
+  // Per-pair loads packed as one record (force on i, torque on i, torque on j), so the
+  // gather's scattered reads of the j side touch one cache line instead of eleven arrays.
+  std::vector<double> packed;
+  static constexpr int kPack = 9;
+
+  void pack_pair_loads() {
+    const Particles& P = s.particles;
+    const std::size_t np = pp.size();
+    packed.resize(np * kPack);
+    double* out = packed.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < np; ++k) {
+      double* o = out + k * kPack;
+      if (pp.overlap[k] <= 0) {
+        for (int c = 0; c < kPack; ++c) o[c] = 0;
+        continue;
+      }
+      const double nx = pp.nx[k], ny = pp.ny[k], nz = pp.nz[k], fn = pp.fn[k];
+      const double ftx = pp.ftx[k], fty = pp.fty[k], ftz = pp.ftz[k];
+      // n x ft; torque on i: -R_i n x ft + m; on j (force -ft at x_j + R_j n): -R_j n x ft - m
+      const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+      const double ri = P.radius[pp.i[k]], rj = P.radius[pp.j[k]];
+      o[0] = fn * nx + ftx; o[1] = fn * ny + fty; o[2] = fn * nz + ftz;
+      o[3] = -ri * cx + pp.mx[k]; o[4] = -ri * cy + pp.my[k]; o[5] = -ri * cz + pp.mz[k];
+      o[6] = -rj * cx - pp.mx[k]; o[7] = -rj * cy - pp.my[k]; o[8] = -rj * cz - pp.mz[k];
+    }
+  }
+
   void gather() {
+    pack_pair_loads();
     Particles& P = s.particles;
     const std::size_t n = P.size();
     const double gx = s.gravity[0], gy = s.gravity[1], gz = s.gravity[2];
+    const double* L = packed.data();
     std::size_t touching = 0;
 #pragma omp parallel for schedule(static) reduction(+ : touching)
     for (std::size_t a = 0; a < n; ++a) {
       const double m = P.mass[a], ra = P.radius[a];
       double fx = m * gx, fy = m * gy, fz = m * gz, tx = 0, ty = 0, tz = 0;
       for (std::uint32_t k = pp_start[a]; k < pp_start[a + 1]; ++k) {
-        if (pp.overlap[k] <= 0) continue;
-        ++touching;
-        const double nx = pp.nx[k], ny = pp.ny[k], nz = pp.nz[k];
-        const double ftx = pp.ftx[k], fty = pp.fty[k], ftz = pp.ftz[k];
-        fx += pp.fn[k] * nx + ftx; fy += pp.fn[k] * ny + fty; fz += pp.fn[k] * nz + ftz;
-        // torque on i from the tangential force at its contact point x_i - R_i n
-        tx += -ra * (ny * ftz - nz * fty) + pp.mx[k];
-        ty += -ra * (nz * ftx - nx * ftz) + pp.my[k];
-        tz += -ra * (nx * fty - ny * ftx) + pp.mz[k];
+        const double* o = L + std::size_t(k) * kPack;
+        touching += pp.overlap[k] > 0;
+        fx += o[0]; fy += o[1]; fz += o[2];
+        tx += o[3]; ty += o[4]; tz += o[5];
       }
       for (std::uint32_t q = pj_start[a]; q < pj_start[a + 1]; ++q) {
-        const std::uint32_t k = pj_list[q];
-        if (pp.overlap[k] <= 0) continue;
-        const double nx = pp.nx[k], ny = pp.ny[k], nz = pp.nz[k];
-        const double ftx = pp.ftx[k], fty = pp.fty[k], ftz = pp.ftz[k];
-        fx -= pp.fn[k] * nx + ftx; fy -= pp.fn[k] * ny + fty; fz -= pp.fn[k] * nz + ftz;
-        // j's contact point is x_j + R_j n, its force -ft: torque R_j n x (-ft)
-        tx += -ra * (ny * ftz - nz * fty) - pp.mx[k];
-        ty += -ra * (nz * ftx - nx * ftz) - pp.my[k];
-        tz += -ra * (nx * fty - ny * ftx) - pp.mz[k];
+        const double* o = L + std::size_t(pj_list[q]) * kPack;
+        fx -= o[0]; fy -= o[1]; fz -= o[2];
+        tx += o[6]; ty += o[7]; tz += o[8];
       }
       for (std::uint32_t k = pw_start[a]; k < pw_start[a + 1]; ++k) {
         if (pw.overlap[k] <= 0) continue;

@@ -311,7 +311,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     }
     std::ostringstream o;
     o << "stage '" << s.stage << "' done at step " << s.step << ", t = " << s.time
-      << " s; neighbour rebuilds " << engine.stats().rebuilds;
+      << " s; neighbour rebuilds " << engine.stats().rebuilds << ", candidate pairs "
+      << engine.stats().pairs << ", contacts " << engine.stats().contacts << " + "
+      << engine.stats().wall_contacts << " on walls";
     log(o.str());
   }
   rec.flush();

@@ -6,7 +6,8 @@
 // sample is in equilibrium at p (every axis within p_tol, I_uf below iuf_tol, for
 // hold_checks consecutive checks) the void ratio is compared with e0: above it, the
 // particles' sliding friction mu_s is lowered by mu_factor (the grains rearrange and the
-// sample densifies under the same p) and the wait starts again; at or below e0 + e_tol, or
+// sample densifies under the same p; after the first step the next mu_s comes from an
+// under-relaxed secant on e(mu_s), see next_mu) and the wait starts again; at or below e0 + e_tol, or
 // with mu_s at mu_min, the sample is consolidated: the metric "consolidated" becomes 1 (end
 // the stage with until {"metric": "consolidated", "above": 0.5}) and the e0 reached is
 // logged. mu_s is restored at the stage end (the next stage's materials apply anyway).
@@ -81,6 +82,7 @@ class IsotropicConsolidation final : public Servo {
       mu_ = mu_start_ >= 0 ? mu_start_ : orig_mu_.begin()->second;
       consolidated_ = false;
       hold_ = 0;
+      mu_prev_ = e_prev_ = -1;
     }
     resumed_ = false;
     if (mu_start_ >= 0 || mu_ != orig_mu_.begin()->second) apply_friction(s, mu_);
@@ -89,6 +91,7 @@ class IsotropicConsolidation final : public Servo {
       << "; compaction rate cap " << max_rate_ << " 1/s; e now "
       << void_ratio(s.walls, v_solid_) << ", mu_s " << mu_;
     if (log_) log_(o.str());
+    publish(s, StressReader(s));  // this stage's metrics before its end condition is checked
   }
 
   void stage_end(SimState& s) override {
@@ -102,18 +105,42 @@ class IsotropicConsolidation final : public Servo {
   void control(SimState& s, const StressReader& stress) override {
     Walls& w = s.walls;
     k_.measure(s);
+    for (int a = 0; a < 3; ++a) {
+      const double v_max = 0.5 * max_rate_ * w.length(a);
+      set_axis_speed(w, a, law_.speed(p_, stress.total(a), face_area(w, a), k_.axis(w, a), s.dt, v_max));
+    }
+    const double perr = publish(s, stress);
+    if (!consolidated_ && s.stage_step % check_every_ == 0) check(s, perr, s.metrics["void_ratio"]);
+    s.metrics["consolidated"] = consolidated_ ? 1.0 : 0.0;
+  }
+
+  json save() const override {
+    return {{"mu", mu_}, {"consolidated", consolidated_}, {"hold", hold_}, {"mu_prev", mu_prev_},
+            {"e_prev", e_prev_}};
+  }
+  void load(const json& j) override {
+    if (j.empty()) return;
+    mu_ = j.at("mu").get<double>();
+    consolidated_ = j.at("consolidated").get<bool>();
+    hold_ = j.at("hold").get<long long>();
+    mu_prev_ = j.value("mu_prev", -1.0);
+    e_prev_ = j.value("e_prev", -1.0);
+    resumed_ = true;
+  }
+
+ private:
+  // The stage's metrics; returns the largest relative stress error of the three axes.
+  double publish(SimState& s, const StressReader& stress) {
+    const Walls& w = s.walls;
     double perr = 0, p_tot = 0, p_eff = 0;
     for (int a = 0; a < 3; ++a) {
       const double sig = stress.total(a);
       p_tot += sig / 3;
       p_eff += stress.effective(a) / 3;
       perr = std::max(perr, std::abs(sig - p_) / p_);
-      const double v_max = 0.5 * max_rate_ * w.length(a);
-      set_axis_speed(w, a, law_.speed(p_, sig, face_area(w, a), k_.axis(w, a), s.dt, v_max));
     }
-    const double e = void_ratio(w, v_solid_);
     auto& m = s.metrics;
-    m["void_ratio"] = e;
+    m["void_ratio"] = void_ratio(w, v_solid_);
     m["p_total"] = p_tot;
     m["p_eff"] = p_eff;
     m["u"] = stress.pore_pressure();
@@ -124,22 +151,25 @@ class IsotropicConsolidation final : public Servo {
     m["eps_2"] = ref_.strain(w, axes_[1]);
     m["eps_3"] = ref_.strain(w, axes_[2]);
     m["mu_compact"] = mu_;
-    if (!consolidated_ && s.stage_step % check_every_ == 0) check(s, perr, e);
     m["consolidated"] = consolidated_ ? 1.0 : 0.0;
+    return perr;
   }
 
-  json save() const override {
-    return {{"mu", mu_}, {"consolidated", consolidated_}, {"hold", hold_}};
-  }
-  void load(const json& j) override {
-    if (j.empty()) return;
-    mu_ = j.at("mu").get<double>();
-    consolidated_ = j.at("consolidated").get<bool>();
-    hold_ = j.at("hold").get<long long>();
-    resumed_ = true;
+  // The next mu_s: the full step mu * mu_factor at first; then an under-relaxed secant on
+  // the last two equilibria (e against mu_s) aiming at e0, taking half the predicted change
+  // (densification by lowering mu_s is strongly non-linear near jamming, and cannot be
+  // undone), but never more than the full step nor less than a quarter of it.
+  double next_mu(double e) const {
+    double next = mu_ * mu_factor_;
+    if (mu_prev_ > mu_ && e_prev_ > e) {
+      const double slope = (e_prev_ - e) / (mu_prev_ - mu_);
+      const double secant = mu_ - 0.5 * (e - e0_) / slope;
+      const double smallest = mu_ * (1 - 0.25 * (1 - mu_factor_));
+      next = std::clamp(secant, mu_ * mu_factor_, smallest);
+    }
+    return next < 0.01 ? mu_min_ : std::max(mu_min_, next);
   }
 
- private:
   void check(SimState& s, double perr, double e) {
     const double iuf = unbalanced_force_index(s);
     s.metrics["I_uf"] = iuf;
@@ -151,10 +181,12 @@ class IsotropicConsolidation final : public Servo {
       return;
     }
     if (mu_factor_ < 1 && mu_ > mu_min_) {
-      const double next = mu_ * mu_factor_ < 0.01 ? mu_min_ : std::max(mu_min_, mu_ * mu_factor_);
+      const double next = next_mu(e);
       o << "equilibrium at p with e = " << e << " > e0 + tol = " << e0_ + e_tol_
         << ": lowering mu_s " << mu_ << " -> " << next;
       if (log_) log_(o.str());
+      mu_prev_ = mu_;
+      e_prev_ = e;
       mu_ = next;
       apply_friction(s, mu_);
       hold_ = 0;
@@ -196,6 +228,7 @@ class IsotropicConsolidation final : public Servo {
   CellReference ref_;
   std::map<std::size_t, double> orig_mu_;
   double v_solid_ = 0, max_rate_ = 0, mu_ = 0;
+  double mu_prev_ = -1, e_prev_ = -1;  // the previous equilibrium (secant step)
   bool consolidated_ = false, resumed_ = false;
   long long hold_ = 0;
 };

@@ -3,6 +3,7 @@
 // void_ratio) every metrics_every steps for end conditions. Warns through the run log when
 // I_uf stays above iuf_warn for more than warn_fraction of a stage's records (the shear is
 // then not quasi-static: lower the strain rate / inertial number).
+#include <algorithm>
 #include <sstream>
 
 #include "grainlab/errors.hpp"
@@ -21,6 +22,13 @@ class MacroStress final : public Sink {
     iuf_warn_ = su.params.num("iuf_warn");
     warn_fraction_ = su.params.num("warn_fraction");
     metrics_every_ = su.params.integer("metrics_every");
+    // Stage names where the I_uf warning applies (comma-separated; empty = all stages).
+    const std::string list = su.params.str("warn_stages");
+    for (std::size_t a = 0; a <= list.size();) {
+      const std::size_t b = std::min(list.find(',', a), list.size());
+      if (b > a) warn_stages_.push_back(list.substr(a, b - a));
+      a = b + 1;
+    }
   }
 
   void stage_begin(SimState& s) override {
@@ -50,6 +58,7 @@ class MacroStress final : public Sink {
     out.row("macro", macro_row(s, axes_, ref_, g_, iuf));
     ++records_;
     if (iuf > iuf_warn_) ++over_;
+    if (!warns_in(s.stage)) return;
     if (!warned_ && records_ >= 20 && double(over_) > warn_fraction_ * double(records_)) {
       warned_ = true;
       if (log_) log_(message(s));
@@ -57,7 +66,7 @@ class MacroStress final : public Sink {
   }
 
   void stage_end(SimState& s) override {
-    if (records_ > 0 && double(over_) > warn_fraction_ * double(records_) && log_)
+    if (warns_in(s.stage) && records_ > 0 && double(over_) > warn_fraction_ * double(records_) && log_)
       log_(message(s) + " (stage end)");
     active_ = false;
   }
@@ -78,6 +87,10 @@ class MacroStress final : public Sink {
   }
 
  private:
+  bool warns_in(const std::string& stage) const {
+    return warn_stages_.empty() ||
+           std::find(warn_stages_.begin(), warn_stages_.end(), stage) != warn_stages_.end();
+  }
   std::string message(const SimState& s) const {
     std::ostringstream o;
     o << "WARNING: I_uf above " << iuf_warn_ << " in " << over_ << " of " << records_
@@ -89,6 +102,7 @@ class MacroStress final : public Sink {
   std::string pointer_, stage_;
   std::function<void(const std::string&)> log_;
   servo::TestAxes axes_;
+  std::vector<std::string> warn_stages_;
   servo::CellReference ref_;
   GrainScale g_;
   double iuf_warn_ = 0.01, warn_fraction_ = 0.1;
@@ -114,6 +128,10 @@ static grainlab::PluginInfo info() {
        P("warn_fraction", ParamType::Number, "1",
          "fraction of a stage's records above iuf_warn that triggers the warning")
            .def(0.1).min(0).max(1),
+       P("warn_stages", ParamType::String, "",
+         "comma-separated stage names where the I_uf warning applies (empty = every stage; a "
+         "loose sample compacting is never quasi-static)")
+           .def(""),
        P("metrics_every", ParamType::Integer, "steps",
          "interval of the published metrics I_uf, coordination, void_ratio")
            .def(100).min(1)});
