@@ -2,7 +2,9 @@
 # GoogleTest executable with ctest.
 include(GoogleTest)
 function(grainlab_add_test name)
-  cmake_parse_arguments(GT "" "TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  # WHOLE: one ctest test for the whole executable (suites that share an expensive fixture,
+  # e.g. a consolidated sample, would otherwise rebuild it in every test process).
+  cmake_parse_arguments(GT "WHOLE" "TIMEOUT" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${GT_SOURCES})
   target_link_libraries(${name} PRIVATE grainlab_core GTest::gtest GTest::gtest_main ${GT_LIBRARIES})
   target_compile_definitions(${name} PRIVATE
@@ -12,8 +14,16 @@ function(grainlab_add_test name)
   if(NOT GT_TIMEOUT)
     set(GT_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${GT_TIMEOUT} ENVIRONMENT "GRAINLAB_PLUGIN_PATH=${GRAINLAB_PLUGIN_BUILD_DIR}")
+  # ctest runs tests in parallel: one OpenMP thread each avoids oversubscribing the cores
+  # (tests that check thread independence set their thread counts themselves).
+  set(env "GRAINLAB_PLUGIN_PATH=${GRAINLAB_PLUGIN_BUILD_DIR};OMP_NUM_THREADS=1")
+  if(GT_WHOLE)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT ${GT_TIMEOUT} ENVIRONMENT "${env}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+      PROPERTIES TIMEOUT ${GT_TIMEOUT} ENVIRONMENT "${env}")
+  endif()
   # plugins must be built before the tests that load them
   add_dependencies(${name} grainlab_all_plugins)
 endfunction()

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "../../framework/src/scheduler/checkpoint.hpp"
 #include "engine_fixture.hpp"
@@ -28,12 +29,13 @@ json small_doc() {
     "dem": {"dt": 2e-6},
     "components": [
       {"id": "gen", "plugin": "generator/random_loose",
-       "params": {"count": 150, "psd": "uniform_1mm", "seed": 3}},
+       "params": {"count": 220, "psd": "uniform_1mm", "seed": 3}},
       {"id": "hertz", "plugin": "contact/hertz_mindlin"},
-      {"id": "rolling", "plugin": "contact/epsd_rolling"}
+      {"id": "rolling", "plugin": "contact/epsd_rolling"},
+      {"id": "squeeze", "plugin": "servo/strain_rate", "params": {"rates": [60, 60, 60]}}
     ],
     "stages": [
-      {"name": "fall", "components": ["gen", "hertz"], "until": {"steps": 300}},
+      {"name": "fall", "components": ["gen", "hertz", "squeeze"], "until": {"steps": 3000}},
       {"name": "settle", "components": ["hertz", "rolling"], "until": {"time": 1e-3}},
       {"name": "calm", "components": ["hertz", "rolling"],
        "until": {"any": [{"metric": "kinetic_energy", "below": 1e-30}, {"steps": 250}]}}
@@ -66,11 +68,11 @@ TEST(Scheduler, StagesRunInOrderWithTheirEndConditions) {
   const auto c0 = detail::read_checkpoint((out / "checkpoint_0_fall.cbor").string());
   const auto c1 = detail::read_checkpoint((out / "checkpoint_1_settle.cbor").string());
   const auto c2 = detail::read_checkpoint((out / "checkpoint_2_calm.cbor").string());
-  EXPECT_EQ(c0.at("step").get<long>(), 300);                // steps: exactly 300
-  EXPECT_EQ(c1.at("step").get<long>(), 300 + 500);          // time 1e-3 s at dt 2e-6: 500 steps
-  EXPECT_EQ(c2.at("step").get<long>(), 300 + 500 + 250);    // any(): the step bound fired first
-  EXPECT_EQ(c0.at("particles").at("id").size(), 150u);      // the generator ran once
-  EXPECT_EQ(c2.at("particles").at("id").size(), 150u);
+  EXPECT_EQ(c0.at("step").get<long>(), 3000);               // steps: exactly 3000
+  EXPECT_EQ(c1.at("step").get<long>(), 3000 + 500);         // time 1e-3 s at dt 2e-6: 500 steps
+  EXPECT_EQ(c2.at("step").get<long>(), 3000 + 500 + 250);   // any(): the step bound fired first
+  EXPECT_EQ(c0.at("particles").at("id").size(), 220u);      // the generator ran once
+  EXPECT_EQ(c2.at("particles").at("id").size(), 220u);
   EXPECT_TRUE(fs::exists(out / "results.h5"));
 }
 
@@ -84,11 +86,35 @@ TEST(Scheduler, ResumedRunEqualsUninterruptedRun) {
   first["stages"].erase(2);
   first["stages"].erase(1);
   run(first, part.string());
+  // The checkpoint must carry live springs, or this test could not catch a lost history.
+  const auto c0 = detail::read_checkpoint((part / "checkpoint_0_fall.cbor").string());
+  double spring = 0;
+  for (const auto& col : c0.at("history").at("pp").at("history"))
+    for (const auto& v : col) spring = std::max(spring, std::abs(v.get<double>()));
+  ASSERT_GT(c0.at("history").at("pp").at("keys").size(), 20u);
+  ASSERT_GT(spring, 0.0);
   run(small_doc(), part.string(), (part / "checkpoint_0_fall.cbor").string());
   const auto a = detail::read_checkpoint((full / "checkpoint_2_calm.cbor").string());
   const auto b = detail::read_checkpoint((part / "checkpoint_2_calm.cbor").string());
-  for (const char* k : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"})
-    EXPECT_EQ(a.at("particles").at(k), b.at("particles").at(k)) << k;
+  // Memory order may differ (spatial sorts happen at different rebuilds): compare by id.
+  auto by_id = [](const json& c, const char* k) {
+    std::map<long, double> m;
+    const auto& ids = c.at("particles").at("id");
+    const auto& v = c.at("particles").at(k);
+    for (std::size_t q = 0; q < ids.size(); ++q) m[ids[q].get<long>()] = v[q].get<double>();
+    return m;
+  };
+  for (const char* k : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"}) {
+    const auto ma = by_id(a, k), mb = by_id(b, k);
+    ASSERT_EQ(ma.size(), mb.size());
+    std::size_t differ = 0;
+    double worst = 0;
+    for (const auto& [id, v] : ma) {
+      differ += (mb.at(id) != v);
+      worst = std::max(worst, std::abs(mb.at(id) - v));
+    }
+    EXPECT_EQ(differ, 0u) << k << ": values differing between the runs, by up to " << worst;
+  }
   EXPECT_EQ(a.at("step"), b.at("step"));
 }
 

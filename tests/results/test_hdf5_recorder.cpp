@@ -109,6 +109,20 @@ TEST(Hdf5Recorder, MetadataHoldsConfigVersionsAndHost) {
   EXPECT_FALSE(rt::attr_string(f.id, "/meta", "hostname").empty());
 }
 
+TEST(Hdf5Recorder, ResumedRunKeepsCreationTime) {
+  rt::TempDir dir("resume_meta");
+  { Hdf5Recorder(dir.str()).write_metadata({{"experiment", "a"}}, grainlab::json::array()); }
+  std::string created;
+  {
+    rt::File f(dir.h5());
+    created = rt::attr_string(f.id, "/meta", "created");
+  }
+  { Hdf5Recorder(dir.str(), true).write_metadata({{"experiment", "a"}}, grainlab::json::array()); }
+  rt::File f(dir.h5());
+  EXPECT_EQ(rt::attr_string(f.id, "/meta", "created"), created);
+  EXPECT_FALSE(rt::attr_string(f.id, "/meta", "resumed").empty());
+}
+
 TEST(Hdf5Recorder, SnapshotHoldsParticlesAndTouchingContacts) {
   rt::TempDir dir("snapshot");
   rt::SnapScene sc;

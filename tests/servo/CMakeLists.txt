@@ -1,3 +1,3 @@
 # Servo and macro-sink behaviour on one small consolidated sample (docs/servos.md).
 grainlab_add_test(servo_tests SOURCES rig.cpp test_consolidation.cpp test_shear.cpp
-  TIMEOUT 240)
+  WHOLE TIMEOUT 600)

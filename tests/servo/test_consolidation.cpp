@@ -52,8 +52,9 @@ TEST(MacroSink, LoveWeberEqualsWallStressInEquilibrium) {
     std::printf("  %s = %.1f Pa, wall %s = %.1f Pa\n", diag[k], lw, wall[k], w);
     EXPECT_NEAR(lw / w, 1.0, 0.02);
   }
-  // Shear components vanish against frictionless walls (relative to p).
-  EXPECT_LT(std::abs(rec.last("macro", "lw_12")) / rig::kP, 0.02);
+  // Off-diagonal terms are not zero even against frictionless walls: the pressure on a face
+  // of a 400-sphere sample is not uniform (its centre is off the face centre). A few % of p.
+  EXPECT_LT(std::abs(rec.last("macro", "lw_12")) / rig::kP, 0.05);
   EXPECT_NEAR(rec.last("macro", "void_ratio"), c.e_reached, 1e-9);
   EXPECT_GT(rec.last("macro", "coordination"), 4.0);  // a jammed frictional packing: Z > 4
   EXPECT_LT(rec.last("macro", "I_uf"), 0.01);

@@ -1,6 +1,7 @@
 #pragma once
 // results.h5 writer: the Recorder sinks see, plus run metadata and particle snapshots
 // (with an XDMF companion for ParaView). Layout: docs/results.md.
+// Not thread-safe: one thread (the scheduler's) writes. Errors throw RunError.
 #include <memory>
 #include <string>
 

@@ -534,6 +534,9 @@ void DemEngine::final_integrate() { impl_->half_kick(); }
 
 void DemEngine::setup_forces() {
   Impl& m = *impl_;
+  // Sort at every stage start, so a resumed run and an uninterrupted one order their
+  // particles, pairs and sums alike from here on (bit-identical restarts).
+  if (m.opt.sort_every > 0) m.builds_since_sort = m.opt.sort_every;
   m.build();
   m.bind_batches();
   m.s.pp.dt = m.s.pw.dt = 0;  // springs do not advance
@@ -648,6 +651,9 @@ void DemEngine::load_history(const json& j) {
   fill(m.pp, j.at("pp"));
   fill(m.pw, j.at("pw"));
   m.bind_batches();
+  // Overlaps of the fresh lists: the next rebuild (setup_forces) keeps the history of the
+  // pairs that touch, as it does in an uninterrupted run.
+  m.geometry();
 }
 
 }  // namespace grainlab

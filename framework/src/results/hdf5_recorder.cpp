@@ -307,7 +307,9 @@ void Hdf5Recorder::write_metadata(const json& resolved_config, const json& plugi
   h5::write_attr(meta.get(), "git_revision", std::string(git_revision()));
   h5::write_attr(meta.get(), "config_json", resolved_config.dump(2));
   h5::write_attr(meta.get(), "plugins_json", plugins.dump(2));
-  h5::write_attr(meta.get(), "created", iso_time_utc());
+  // A resumed run keeps the original creation time and notes when it resumed.
+  h5::write_attr(meta.get(), h5::has_attr(meta.get(), "created") ? "resumed" : "created",
+                 iso_time_utc());
   h5::write_attr(meta.get(), "hostname", host_name());
   impl_->flush_file();
 }

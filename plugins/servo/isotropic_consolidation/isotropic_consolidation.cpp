@@ -167,7 +167,7 @@ class IsotropicConsolidation final : public Servo {
       const double smallest = mu_ * (1 - 0.25 * (1 - mu_factor_));
       next = std::clamp(secant, mu_ * mu_factor_, smallest);
     }
-    return next < 0.01 ? mu_min_ : std::max(mu_min_, next);
+    return next < 0.005 ? mu_min_ : std::max(mu_min_, next);  // no endless tiny steps
   }
 
   void check(SimState& s, double perr, double e) {
