@@ -20,6 +20,7 @@ struct Owned {
   std::vector<double> nx, ny, nz, ov, reff, meff, vx, vy, vz, wx, wy, wz;
   std::vector<double> fn, ftx, fty, ftz, mx, my, mz, kn;
   std::vector<std::vector<double>> hist;
+  std::vector<std::uint32_t> act;  // touching pairs, as the engine lists them
   explicit Owned(std::size_t n_, std::size_t cols = 6)
       : n(n_), i(n_), j(n_), pt(n_, 0), nx(n_), ny(n_), nz(n_, 1), ov(n_), reff(n_, 5e-4),
         meff(n_, 1e-5), vx(n_), vy(n_), vz(n_), wx(n_), wy(n_), wz(n_), fn(n_), ftx(n_),
@@ -32,6 +33,10 @@ struct Owned {
     b.vx = vx; b.vy = vy; b.vz = vz; b.wrx = wx; b.wry = wy; b.wrz = wz;
     b.fn = fn; b.ftx = ftx; b.fty = fty; b.ftz = ftz; b.mx = mx; b.my = my; b.mz = mz; b.kn = kn;
     for (auto& h : hist) b.history.emplace_back(h);
+    act.clear();
+    for (std::size_t k = 0; k < n; ++k)
+      if (ov[k] > 0) act.push_back(static_cast<std::uint32_t>(k));
+    b.active = act;
     return b;
   }
   void zero_outputs() {
@@ -67,10 +72,10 @@ TEST(Kernels, OneHertzEvaluationIsExact) {
   EXPECT_DOUBLE_EQ(o.kn[1], 4.0 / 3.0 * ct::e_star(1e8, 0.3, 2e8, 0.25) * std::sqrt(5e-10));
   EXPECT_EQ(o.ftx[1], 0.0);
   EXPECT_NE(o.ftx[0], 0.0);
-  // not touching: no force, kn = 0, spring released
+  // not touching: not in the active list, so the model leaves it alone (no force; the
+  // engine releases its spring, tested in tests/engine)
   EXPECT_EQ(o.fn[2], 0.0);
   EXPECT_EQ(o.kn[2], 0.0);
-  EXPECT_EQ(o.hist[0][2], 0.0);
 }
 
 TEST(Kernels, HistoryRotationProjectOrRescale) {

@@ -33,6 +33,10 @@ struct ContactBatch {
   // m: a pure couple on i (j receives -m); kn: the normal secant stiffness (composition).
   std::span<double> fn, ftx, fty, ftz, mx, my, mz, kn;
 
+  // Indices of the touching pairs (overlap > 0), ascending: models loop over these only.
+  // The framework releases (zeroes) the history of a pair when it stops touching.
+  std::span<const std::uint32_t> active;
+
   // History columns owned by the framework: survive neighbour rebuilds and reordering.
   // A model gets its columns at [history_base, history_base + its declared count).
   std::vector<std::span<double>> history;

@@ -15,6 +15,8 @@ struct ContactStore {
   std::vector<double> nx, ny, nz, overlap, reff, meff, vx, vy, vz, wrx, wry, wrz;
   std::vector<double> fn, ftx, fty, ftz, mx, my, mz, kn;
   std::vector<std::vector<double>> history;  // [column][pair]
+  std::vector<std::uint8_t> touch;           // touching at the last geometry pass
+  std::vector<std::uint32_t> active;         // indices of the touching pairs, ascending
 
   std::size_t size() const { return i.size(); }
 
@@ -23,6 +25,28 @@ struct ContactStore {
     for (auto* v : geometry_and_outputs()) v->assign(n, 0.0);
     history.resize(history_columns);
     for (auto& h : history) h.assign(n, 0.0);
+    touch.assign(n, 0);
+    active.clear();
+  }
+
+  // A pair that stops touching releases its springs.
+  void release(std::size_t k) {
+    touch[k] = 0;
+    for (auto& h : history) h[k] = 0.0;
+  }
+
+  void list_active() {
+    // branch-free: write every index, advance only past the touching ones
+    const std::size_t n = touch.size();
+    active.resize(n + 1);
+    std::uint32_t* a = active.data();
+    const std::uint8_t* t = touch.data();
+    std::size_t c = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      a[c] = static_cast<std::uint32_t>(k);
+      c += t[k];
+    }
+    active.resize(c);
   }
 
   std::vector<std::vector<double>*> geometry_and_outputs() {
@@ -38,6 +62,7 @@ struct ContactStore {
     b.vx = vx; b.vy = vy; b.vz = vz; b.wrx = wrx; b.wry = wry; b.wrz = wrz;
     b.fn = fn; b.ftx = ftx; b.fty = fty; b.ftz = ftz; b.mx = mx; b.my = my; b.mz = mz;
     b.kn = kn;
+    b.active = active;
     b.history.clear();
     for (auto& h : history) b.history.emplace_back(h);
   }

@@ -45,6 +45,7 @@ struct SavedHistory {
       if (it == keys.end() || *it != s.key[k]) continue;
       const std::size_t q = static_cast<std::size_t>(it - keys.begin());
       for (std::size_t c = 0; c < ncol; ++c) s.history[c][k] = cols[c][q];
+      s.touch[k] = 1;  // carries history: released by the next geometry pass if apart
     }
   }
 };
@@ -92,6 +93,7 @@ struct DemEngine::Impl {
 
     if (n == 0) {
       pp.resize(0, history_columns); pw.resize(0, history_columns);
+      packed.clear();
       pp_start.assign(1, 0); pj_start.assign(1, 0); pj_list.clear(); pw_start.assign(1, 0);
       need_build = false;
       return;
@@ -240,6 +242,7 @@ struct DemEngine::Impl {
 
     saved_pp.restore(pp);
     saved_pw.restore(pw);
+    packed.assign(npairs * kPack, 0.0);
     // restored pairs must count as touching for the next save only if they still are:
     // the next geometry pass sets overlap; mark restored history as live meanwhile.
     x0 = P.x; y0 = P.y; z0 = P.z;
@@ -255,6 +258,8 @@ struct DemEngine::Impl {
   // velocity, mass, spin): a partner j then costs 1-2 cache lines instead of 13 arrays.
   static constexpr int kPart = 12;
   std::vector<double> pk;
+  static constexpr int kPack = 9;
+  std::vector<double> packed;  // per-pair loads, see pack_pair_loads()
 
   void pack_particles() {
     const Particles& P = s.particles;
@@ -273,42 +278,61 @@ struct DemEngine::Impl {
   void geometry() {
     const Particles& P = s.particles;
     pack_particles();
-    const double* K = pk.data();
+    const double* __restrict K = pk.data();
     const std::size_t np = pp.size();
+    // Raw pointers: the stores below cannot alias the vectors' bookkeeping, so the
+    // compiler keeps them in registers instead of reloading them every pair.
+    const std::uint32_t* __restrict I = pp.i.data();
+    const std::uint32_t* __restrict J = pp.j.data();
+    std::uint8_t* __restrict T = pp.touch.data();
+    double* __restrict OV = pp.overlap.data();
+    double *__restrict NX = pp.nx.data(), *__restrict NY = pp.ny.data(), *__restrict NZ = pp.nz.data();
+    double *__restrict RE = pp.reff.data(), *__restrict ME = pp.meff.data();
+    double *__restrict VX = pp.vx.data(), *__restrict VY = pp.vy.data(), *__restrict VZ = pp.vz.data();
+    double *__restrict WX = pp.wrx.data(), *__restrict WY = pp.wry.data(), *__restrict WZ = pp.wrz.data();
+    double *__restrict FN = pp.fn.data(), *__restrict FX = pp.ftx.data(), *__restrict FY = pp.fty.data(),
+           *__restrict FZ = pp.ftz.data(), *__restrict MX = pp.mx.data(), *__restrict MY = pp.my.data(),
+           *__restrict MZ = pp.mz.data(), *__restrict KN = pp.kn.data();
+    double* __restrict PK = packed.data();
     double worst = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
     for (std::size_t k = 0; k < np; ++k) {
-      const double* A = K + std::size_t(pp.i[k]) * kPart;
-      const double* B = K + std::size_t(pp.j[k]) * kPart;
+      const double* A = K + std::size_t(I[k]) * kPart;
+      const double* B = K + std::size_t(J[k]) * kPart;
       const double ex = A[0] - B[0], ey = A[1] - B[1], ez = A[2] - B[2];
       const double r2 = ex * ex + ey * ey + ez * ez;
       const double ra = A[3], rb = B[3];
       const double sum = ra + rb;
       if (r2 >= sum * sum) {
         // Not touching: only the (negative) overlap is meaningful; outputs are never read.
-        pp.overlap[k] = -1.0;
+        OV[k] = -1.0;
+        if (T[k]) {
+          pp.release(k);
+          for (int c = 0; c < kPack; ++c) PK[k * kPack + c] = 0.0;
+        }
         continue;
       }
-      pp.fn[k] = pp.ftx[k] = pp.fty[k] = pp.ftz[k] = 0;
-      pp.mx[k] = pp.my[k] = pp.mz[k] = pp.kn[k] = 0;
+      T[k] = 1;
+      FN[k] = FX[k] = FY[k] = FZ[k] = 0;
+      MX[k] = MY[k] = MZ[k] = KN[k] = 0;
       const double r = std::sqrt(r2), inv = 1.0 / r;
       const double nx = ex * inv, ny = ey * inv, nz = ez * inv;
       const double ov = sum - r;
       worst = std::max(worst, ov / std::min(ra, rb));
-      pp.overlap[k] = ov;
-      pp.nx[k] = nx; pp.ny[k] = ny; pp.nz[k] = nz;
-      pp.reff[k] = ra * rb / sum;
-      pp.meff[k] = A[7] * B[7] / (A[7] + B[7]);
+      OV[k] = ov;
+      NX[k] = nx; NY[k] = ny; NZ[k] = nz;
+      RE[k] = ra * rb / sum;
+      ME[k] = A[7] * B[7] / (A[7] + B[7]);
       // v_c = v_a - v_b - (R_a w_a + R_b w_b) x n
       const double cx = ra * A[8] + rb * B[8];
       const double cy = ra * A[9] + rb * B[9];
       const double cz = ra * A[10] + rb * B[10];
-      pp.vx[k] = A[4] - B[4] - (cy * nz - cz * ny);
-      pp.vy[k] = A[5] - B[5] - (cz * nx - cx * nz);
-      pp.vz[k] = A[6] - B[6] - (cx * ny - cy * nx);
-      pp.wrx[k] = A[8] - B[8];
-      pp.wry[k] = A[9] - B[9];
-      pp.wrz[k] = A[10] - B[10];
+      VX[k] = A[4] - B[4] - (cy * nz - cz * ny);
+      VY[k] = A[5] - B[5] - (cz * nx - cx * nz);
+      VZ[k] = A[6] - B[6] - (cx * ny - cy * nx);
+      WX[k] = A[8] - B[8];
+      WY[k] = A[9] - B[9];
+      WZ[k] = A[10] - B[10];
     }
     const auto& W = s.walls.list;
     const std::size_t nw = pw.size();
@@ -321,7 +345,11 @@ struct DemEngine::Impl {
       const double ra = P.radius[a];
       const double ov = ra - d;
       pw.overlap[k] = ov;
-      if (ov <= 0) continue;
+      if (ov <= 0) {
+        if (pw.touch[k]) pw.release(k);
+        continue;
+      }
+      pw.touch[k] = 1;
       pw.fn[k] = pw.ftx[k] = pw.fty[k] = pw.ftz[k] = 0;
       pw.mx[k] = pw.my[k] = pw.mz[k] = pw.kn[k] = 0;
       worst = std::max(worst, ov / ra);
@@ -335,6 +363,10 @@ struct DemEngine::Impl {
       pw.wrx[k] = P.wx[a]; pw.wry[k] = P.wy[a]; pw.wrz[k] = P.wz[a];
     }
     worst_overlap = worst;
+    pp.list_active();
+    pw.list_active();
+    s.pp.active = pp.active;
+    s.pw.active = pw.active;
   }
   double worst_overlap = 0;
 
@@ -361,21 +393,17 @@ struct DemEngine::Impl {
 
   // Per-pair loads packed as one record (force on i, torque on i, torque on j), so the
   // gather's scattered reads of the j side touch one cache line instead of eleven arrays.
-  std::vector<double> packed;
-  static constexpr int kPack = 9;
-
+  // Records of non-touching pairs are zero (set at the build and when a pair separates),
+  // so the gather sums without tests.
   void pack_pair_loads() {
     const Particles& P = s.particles;
-    const std::size_t np = pp.size();
-    packed.resize(np * kPack);
     double* out = packed.data();
+    const std::uint32_t* act = pp.active.data();
+    const std::size_t na = pp.active.size();
 #pragma omp parallel for schedule(static)
-    for (std::size_t k = 0; k < np; ++k) {
+    for (std::size_t q = 0; q < na; ++q) {
+      const std::size_t k = act[q];
       double* o = out + k * kPack;
-      if (pp.overlap[k] <= 0) {
-        for (int c = 0; c < kPack; ++c) o[c] = 0;
-        continue;
-      }
       const double nx = pp.nx[k], ny = pp.ny[k], nz = pp.nz[k], fn = pp.fn[k];
       const double ftx = pp.ftx[k], fty = pp.fty[k], ftz = pp.ftz[k];
       // n x ft; torque on i: -R_i n x ft + m; on j (force -ft at x_j + R_j n): -R_j n x ft - m
@@ -393,14 +421,12 @@ struct DemEngine::Impl {
     const std::size_t n = P.size();
     const double gx = s.gravity[0], gy = s.gravity[1], gz = s.gravity[2];
     const double* L = packed.data();
-    std::size_t touching = 0;
-#pragma omp parallel for schedule(static) reduction(+ : touching)
+#pragma omp parallel for schedule(static)
     for (std::size_t a = 0; a < n; ++a) {
       const double m = P.mass[a], ra = P.radius[a];
       double fx = m * gx, fy = m * gy, fz = m * gz, tx = 0, ty = 0, tz = 0;
       for (std::uint32_t k = pp_start[a]; k < pp_start[a + 1]; ++k) {
         const double* o = L + std::size_t(k) * kPack;
-        touching += pp.overlap[k] > 0;
         fx += o[0]; fy += o[1]; fz += o[2];
         tx += o[3]; ty += o[4]; tz += o[5];
       }
@@ -421,7 +447,7 @@ struct DemEngine::Impl {
       P.fx[a] = fx; P.fy[a] = fy; P.fz[a] = fz;
       P.tx[a] = tx; P.ty[a] = ty; P.tz[a] = tz;
     }
-    stats.contacts = touching;
+    stats.contacts = pp.active.size();
     // Wall loads: a serial sum in pair order (few thousand contacts; deterministic).
     for (auto& w : s.walls.list) { w.force = {0, 0, 0}; w.contacts = 0; }
     std::size_t wc = 0;

@@ -54,7 +54,7 @@ void EpsdRolling::materials_changed(const Materials& m, const Walls&) {
 }
 
 void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
-  if (b.n == 0) return;
+  if (b.active.empty()) return;
   if (b.n_materials != n_mat_)
     throw RunError("contact/epsd_rolling: batch has " + std::to_string(b.n_materials) +
                    " materials, the model's tables " + std::to_string(n_mat_));
@@ -74,18 +74,17 @@ void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
   const double* rad = b.particles->radius.data();
   const double dt = b.dt;
   const bool wall = b.wall;
-  const long n = static_cast<long>(b.n);
+  // touching pairs only; the framework releases the history of pairs that separate
+  const std::uint32_t* act = b.active.data();
+  const long n = static_cast<long>(b.active.size());
   long bad = -1;  // a touching pair without a normal stiffness (config error)
 
 #pragma omp parallel for schedule(static) reduction(max : bad)
-  for (long k = 0; k < n; ++k) {
-    if (!(ov[k] > 0)) {
-      hx[k] = hy[k] = hz[k] = 0;
-      continue;
-    }
+  for (long q = 0; q < n; ++q) {
+    const std::size_t k = act[q];
     const double knk = kn[k];
     if (!(knk > 0)) {
-      bad = k;
+      bad = static_cast<long>(k);
       continue;
     }
     const EpsdPair& p = tab[pt[k]];

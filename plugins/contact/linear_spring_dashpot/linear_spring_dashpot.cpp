@@ -45,7 +45,7 @@ void LinearSpringDashpot::materials_changed(const Materials& m, const Walls&) {
 }
 
 void LinearSpringDashpot::compute(ContactBatch& b, std::size_t base) {
-  if (b.n == 0) return;
+  if (b.active.empty()) return;
   if (b.n_materials != n_mat_)
     throw RunError("contact/linear_spring_dashpot: batch has " + std::to_string(b.n_materials) +
                    " materials, the model's tables " + std::to_string(n_mat_));
@@ -61,16 +61,14 @@ void LinearSpringDashpot::compute(ContactBatch& b, std::size_t base) {
   double* kno = b.kn.data();
   const double dt = b.dt, knc = kn, ktc = kt;
   const bool limit = limit_force;
-  const long n = static_cast<long>(b.n);
+  // touching pairs only; the framework releases the history of pairs that separate
+  const std::uint32_t* act = b.active.data();
+  const long n = static_cast<long>(b.active.size());
 
 #pragma omp parallel for schedule(static)
-  for (long k = 0; k < n; ++k) {
+  for (long q = 0; q < n; ++q) {
+    const std::size_t k = act[q];
     const double d = ov[k];
-    if (!(d > 0)) {
-      hx[k] = hy[k] = hz[k] = 0;
-      kno[k] = 0;
-      continue;
-    }
     const LinearPair& p = tab[pt[k]];
     const double ex = nx[k], ey = ny[k], ez = nz[k];
     const double sm = std::sqrt(meff[k]);
