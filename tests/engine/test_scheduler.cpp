@@ -9,6 +9,7 @@
 #include "engine_fixture.hpp"
 #include "grainlab/errors.hpp"
 #include "grainlab/experiment.hpp"
+#include "grainlab/hdf5_recorder.hpp"
 #include "grainlab/scheduler.hpp"
 
 using namespace grainlab;
@@ -32,12 +33,13 @@ json small_doc() {
        "params": {"count": 220, "psd": "uniform_1mm", "seed": 3}},
       {"id": "hertz", "plugin": "contact/hertz_mindlin"},
       {"id": "rolling", "plugin": "contact/epsd_rolling"},
-      {"id": "squeeze", "plugin": "servo/strain_rate", "params": {"rates": [60, 60, 60]}}
+      {"id": "squeeze", "plugin": "servo/strain_rate", "params": {"rates": [60, 60, 60]}},
+      {"id": "macro", "plugin": "sink/macro_stress", "every": {"steps": 100}}
     ],
     "stages": [
       {"name": "fall", "components": ["gen", "hertz", "squeeze"], "until": {"steps": 3000}},
-      {"name": "settle", "components": ["hertz", "rolling"], "until": {"time": 1e-3}},
-      {"name": "calm", "components": ["hertz", "rolling"],
+      {"name": "settle", "components": ["hertz", "rolling", "macro"], "until": {"time": 1e-3}},
+      {"name": "calm", "components": ["hertz", "rolling", "macro"],
        "until": {"any": [{"metric": "kinetic_energy", "below": 1e-30}, {"steps": 250}]}}
     ]
   })");
@@ -82,10 +84,9 @@ TEST(Scheduler, ResumedRunEqualsUninterruptedRun) {
   // uninterrupted run bit for bit.
   const auto full = tmpdir("full"), part = tmpdir("part");
   run(small_doc(), full.string());
-  json first = small_doc();
-  first["stages"].erase(2);
-  first["stages"].erase(1);
-  run(first, part.string());
+  // The "interrupted" run went past its stage-0 checkpoint (here: to the end), so its
+  // results.h5 holds rows that the resumed run must replace, not duplicate.
+  run(small_doc(), part.string());
   // The checkpoint must carry live springs, or this test could not catch a lost history.
   const auto c0 = detail::read_checkpoint((part / "checkpoint_0_fall.cbor").string());
   double spring = 0;
@@ -116,6 +117,10 @@ TEST(Scheduler, ResumedRunEqualsUninterruptedRun) {
     EXPECT_EQ(differ, 0u) << k << ": values differing between the runs, by up to " << worst;
   }
   EXPECT_EQ(a.at("step"), b.at("step"));
+  const auto rows_full = Hdf5Recorder(full.string(), true).series_rows("macro");
+  const auto rows_resumed = Hdf5Recorder(part.string(), true).series_rows("macro");
+  EXPECT_GT(rows_full, 5u);
+  EXPECT_EQ(rows_resumed, rows_full);
 }
 
 TEST(Scheduler, MaxStepsWithoutTheConditionIsARunFailure) {

@@ -37,6 +37,8 @@ class Hdf5Recorder : public Recorder {
 
   // Rows recorded so far in /series/<group> (in the file or buffered); 0 if absent.
   std::size_t series_rows(const std::string& group);
+  // Names of every /series group in the file or buffered (sorted).
+  std::vector<std::string> series_groups();
   // Drops the rows after the first `rows` of /series/<group>: a run resumed from a
   // checkpoint rewrites what the interrupted run recorded after that checkpoint.
   void truncate_series(const std::string& group, std::size_t rows);

@@ -2,6 +2,8 @@
 // Layout and reading recipes: docs/results.md.
 #include "grainlab/hdf5_recorder.hpp"
 
+#include <set>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -231,6 +233,27 @@ std::size_t Hdf5Recorder::series_rows(const std::string& group) {
   auto it = impl_->series.find(group);
   SeriesBuffer* s = it != impl_->series.end() ? &it->second : impl_->reopen_series(group);
   return s ? static_cast<std::size_t>(s->written) + s->pending_rows() : 0;
+}
+
+namespace {
+herr_t collect_link_name(hid_t, const char* name, const H5L_info_t*, void* out) {
+  static_cast<std::set<std::string>*>(out)->insert(name);
+  return 0;
+}
+}  // namespace
+
+std::vector<std::string> Hdf5Recorder::series_groups() {
+  h5::QuietErrors quiet;
+  std::set<std::string> names;
+  for (const auto& [g, _] : impl_->series) names.insert(g);
+  if (H5Lexists(impl_->file.get(), "/series", H5P_DEFAULT) > 0) {
+    hid_t g = H5Gopen2(impl_->file.get(), "/series", H5P_DEFAULT);
+    if (g >= 0) {
+      H5Literate(g, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, collect_link_name, &names);
+      H5Gclose(g);
+    }
+  }
+  return {names.begin(), names.end()};
 }
 
 void Hdf5Recorder::truncate_series(const std::string& group, std::size_t rows) {

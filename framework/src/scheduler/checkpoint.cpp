@@ -46,7 +46,8 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
             {"metrics", c.state->metrics},
             {"history", c.history},
             {"components", c.components},
-            {"config", c.config}};
+            {"config", c.config},
+            {"series_rows", c.series_rows}};
   const auto bytes = json::to_cbor(j);
   const std::string tmp = path + ".tmp";
   {

@@ -14,6 +14,7 @@ struct Checkpoint {
   json history;                // DemEngine::save_history()
   json components;             // id -> Component::save()
   json config;                 // the resolved experiment
+  json series_rows;            // /series group -> rows written by then (resume truncates)
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);

@@ -144,7 +144,15 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
         std::to_string(s.time) + " s");
   }
 
-  Hdf5Recorder rec(opt.out_dir, !opt.resume.empty());
+  // A resumed run continues the results file it finds in --out, without the rows the
+  // interrupted run wrote after its checkpoint; a new --out starts a new file.
+  const bool append = !opt.resume.empty() && fs::exists(fs::path(opt.out_dir) / "results.h5");
+  Hdf5Recorder rec(opt.out_dir, append);
+  if (append) {
+    const json rows = resume_ckpt.value("series_rows", json::object());
+    for (const auto& g : rec.series_groups())
+      rec.truncate_series(g, rows.contains(g) ? rows.at(g).get<std::size_t>() : 0);
+  }
   rec.write_metadata(doc, plugins_json(inst, reg));
   DemEngine engine(s, detail::engine_options(doc));
   const json& dem = doc.at("dem");
@@ -305,6 +313,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       ck.components = json::object();
       for (auto& c : inst) ck.components[c.id] = c.obj->save();
       ck.config = doc;
+      rec.flush();
+      ck.series_rows = json::object();
+      for (const auto& g : rec.series_groups()) ck.series_rows[g] = rec.series_rows(g);
       const std::string path =
           (fs::path(opt.out_dir) / ("checkpoint_" + std::to_string(si) + "_" + s.stage + ".cbor")).string();
       detail::write_checkpoint(path, ck);
