@@ -1,0 +1,1 @@
+grainlab_add_plugin(drag/gidaspow SOURCES gidaspow.cpp plugin.cpp)

@@ -1,0 +1,1 @@
+grainlab_add_plugin(fluid/lumped_undrained SOURCES lumped_undrained.cpp)

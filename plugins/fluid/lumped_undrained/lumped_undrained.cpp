@@ -1,0 +1,101 @@
+// fluid/lumped_undrained: the cheapest undrained pore fluid. The cell is sealed
+// (impermeable walls, incompressible grains), so the fluid's mass in the pores is
+// conserved; with the paper's equation of state d rho_f = C_f dp (Eq. 18),
+//     rho_f = M_f / V_pores,   u = u0 + (rho_f - rho_f0) / C_f,
+// one unknown for the whole cell. The pressure is uniform, so it puts no force on the
+// particles (-V_p grad p = 0); it reaches the walls through the servos' total stress
+// (StressReader::total = contact stress + u). Valid when every pressure-equalisation
+// time of the scene (acoustic L/c, diffusion L^2/c_v) is far below the loading time
+// (architecture notes: the paper's scene equalises in ~25 us against a 0.2 s shear).
+#include <cmath>
+#include <limits>
+
+#include "grainlab/errors.hpp"
+#include "grainlab/plugin.hpp"
+
+namespace {
+
+using namespace grainlab;
+
+class LumpedUndrained : public FluidSolver {
+ public:
+  void setup(Setup& s) override {
+    rho0_ = s.params.num("rho_f");
+    cf_ = s.params.num("C_f");
+    u0_ = s.params.num("u0");
+    ptr_ = s.pointer;
+    log_ = s.log;
+  }
+
+  void stage_begin(SimState& s) override {
+    if (sealed_) return;  // sealed once, at its first stage (or restored from a checkpoint)
+    if (!s.walls.cell.present)
+      throw InputError(ptr_ + ": fluid/lumped_undrained needs a closed cuboid cell (six walls)");
+    const double vp = pore_volume(s);
+    if (!(vp > 0)) throw RunError(ptr_ + ": the cell has no pore volume to seal");
+    mass_ = rho0_ * vp;
+    sealed_ = true;
+    u_ = u0_;
+    rho_ = rho0_;
+    publish(s, vp);
+    if (log_)
+      log_("sealed: pore volume " + std::to_string(vp) + " m^3, porosity " +
+           std::to_string(vp / s.walls.volume()) + ", K_f = rho_f / C_f = " +
+           std::to_string(rho0_ / cf_) + " Pa");
+  }
+
+  void advance(SimState& s, double) override {
+    const double vp = pore_volume(s);
+    if (!(vp > 0))
+      throw RunError(ptr_ + ": pore volume " + std::to_string(vp) + " m^3 at step " +
+                     std::to_string(s.step) + ": the cell was compressed past its solids");
+    rho_ = mass_ / vp;
+    u_ = u0_ + (rho_ - rho0_) / cf_;
+    if (!std::isfinite(u_)) throw RunError(ptr_ + ": non-finite pore pressure at step " + std::to_string(s.step));
+    publish(s, vp);
+  }
+
+  double pore_pressure() const override { return u_; }
+
+  json save() const override {
+    return {{"sealed", sealed_}, {"mass", mass_}, {"u", u_}, {"rho", rho_}};
+  }
+  void load(const json& j) override {
+    sealed_ = j.value("sealed", false);
+    mass_ = j.value("mass", 0.0);
+    u_ = j.value("u", u0_);
+    rho_ = j.value("rho", rho0_);
+  }
+
+ private:
+  static double pore_volume(const SimState& s) {
+    return s.walls.volume() - s.particles.solid_volume();
+  }
+  void publish(SimState& s, double vp) const {
+    s.metrics["u"] = u_;
+    s.metrics["fluid_density"] = rho_;
+    s.metrics["porosity"] = vp / s.walls.volume();
+  }
+  double rho0_ = 1000, cf_ = 4.4e-7, u0_ = 0;
+  double mass_ = 0, u_ = 0, rho_ = 0;
+  bool sealed_ = false;
+  std::string ptr_;
+  std::function<void(const std::string&)> log_;
+};
+
+PluginInfo info() {
+  return make_plugin<LumpedUndrained>(
+      "fluid/lumped_undrained", "1.0",
+      "Sealed cell, uniform pore pressure from the fluid mass in the pores and the equation "
+      "of state d rho_f = C_f dp: u = u0 + (M_f / V_pores - rho_f) / C_f. Publishes u, "
+      "fluid_density, porosity. Puts no force on particles (uniform pressure); the servos "
+      "see u through the total stress.",
+      {P("rho_f", ParamType::Number, "kg/m^3", "fluid density at u = u0").def(1000.0).min(0, true),
+       P("C_f", ParamType::Number, "s^2/m^2", "fluid compressibility d rho_f / d p (water: 4.4e-7)")
+           .def(4.4e-7).min(0, true),
+       P("u0", ParamType::Number, "Pa", "excess pore pressure when the cell is sealed").def(0.0)});
+}
+
+}  // namespace
+
+GRAINLAB_PLUGIN(info)
