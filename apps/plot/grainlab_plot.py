@@ -12,6 +12,7 @@ Writes whatever the files hold (a plot whose groups no file has is skipped with 
   fabric_ad.png            a_d of a^r, a^n, a^t vs axial strain (Fig. 17)  (/series/fabric)
   sff.png                  SFF vs Love-Weber sin(phi') (Fig. 18)           (/series/sff)
   strong_weak.png          principal fabric of strong/weak networks (Fig. 20)
+  force_chains_<run>.png   strong network of the last snapshot in two planes (Fig. 19)
   hist_<run>_<state>.png   3D polar surfaces r = value of /histograms/<state> (Figs. 14-16)
   summary.json             per file: peak q, max phi', mean b, ... (the numbers plotted)
 
@@ -79,6 +80,15 @@ class Run:
                     # a run killed inside a block write may leave one column longer
                     n = min(len(v) for v in cols.values())
                     self.series[name] = {k: v[:n] for k, v in cols.items()}
+        self.chains = None  # last snapshot: particle centres and touching pairs
+        if "snapshots" in f and len(f["snapshots"]):
+            g = f["snapshots"][sorted(f["snapshots"].keys())[-1]]
+            if "position" in g and "contacts/nodes" in g and "contacts/fn" in g:
+                self.chains = {"x": np.asarray(g["position"][...], dtype=float),
+                               "nodes": np.asarray(g["contacts/nodes"][...], dtype=int),
+                               "fn": np.asarray(g["contacts/fn"][...], dtype=float),
+                               "label": _text(g.attrs.get("label", "")),
+                               "radius": np.asarray(g["radius"][...], dtype=float)}
         if "histograms" in f:
             for label, g in f["histograms"].items():
                 if not isinstance(g, h5py.Group):
@@ -389,6 +399,40 @@ def polar_surface(h):
     return v * n2, v * n3, v * n1, v
 
 
+def plot_force_chains(runs, labels, out, written, notes):
+    """The strong network (fn >= mean fn) of each run's last snapshot in two planes, the
+    paper's Fig. 19: sigma_1 = Z vertical, sigma_2 = X and sigma_3 = Y horizontal. Each
+    panel shows the contacts of a central slab 3 mean diameters thick; line width ~ fn."""
+    from matplotlib.collections import LineCollection
+    any_done = False
+    for i, r in enumerate(runs):
+        c = r.chains
+        if c is None or len(c["fn"]) == 0:
+            continue
+        x, nodes, fn = c["x"], c["nodes"], c["fn"]
+        strong = fn >= fn.mean()
+        a, b = x[nodes[strong, 0]], x[nodes[strong, 1]]
+        w = fn[strong] / fn.mean()
+        slab = 3 * 2 * c["radius"].mean()
+        fig, axes = plt.subplots(1, 2, figsize=(10, 5.2))
+        for ax, (h, depth, hname) in zip(axes, ((0, 1, "X (sigma_2)"), (1, 0, "Y (sigma_3)"))):
+            mid = 0.5 * (x[:, depth].min() + x[:, depth].max())
+            keep = (np.abs(a[:, depth] - mid) < slab / 2) & (np.abs(b[:, depth] - mid) < slab / 2)
+            seg = np.stack([a[keep][:, [h, 2]], b[keep][:, [h, 2]]], axis=1) * 1e3
+            ax.add_collection(LineCollection(seg, linewidths=0.6 * w[keep], colors="k"))
+            ax.set_xlim(1e3 * x[:, h].min(), 1e3 * x[:, h].max())
+            ax.set_ylim(1e3 * x[:, 2].min(), 1e3 * x[:, 2].max())
+            ax.set_aspect("equal")
+            ax.set_xlabel(f"{hname} (mm)")
+            ax.set_ylabel("Z (sigma_1) (mm)")
+            ax.set_title(f"strong contacts in a {1e3 * slab:.1f} mm slab: {int(keep.sum())}")
+        fig.suptitle(f"{labels[i]}: strong network at '{c['label']}'")
+        _save(fig, out, f"force_chains_{_slug(labels[i])}.png", written)
+        any_done = True
+    if not any_done:
+        notes.append("force_chains_*.png: no file has a snapshot with contacts")
+
+
 def plot_histograms(runs, labels, out, written, notes):
     if not any(r.histograms for r in runs):
         return notes.append("hist_*.png: no file has /histograms")
@@ -452,6 +496,7 @@ def main(argv=None):
     plot_sff(runs, labels, a.out, written, notes)
     plot_strong_weak(runs, labels, a.out, written, notes)
     plot_histograms(runs, labels, a.out, written, notes)
+    plot_force_chains(runs, labels, a.out, written, notes)
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summaries, f, indent=2)
     for n in notes:

@@ -2,7 +2,9 @@
 // the Wen-Yu branch, continuity of the two blends at the switch, and per-item input errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -67,6 +69,7 @@ constexpr double kD = 1e-3;                // 1 mm sand
 TEST(Gidaspow, ErgunPressureDropOfAPackedBed) {
   const Law g;
   const double e = 0.4;
+  double worst = 0;
   for (double U : {1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 1.0}) {
     const double slip = U / e;
     const double beta = g.beta1(e, kD, slip, kRho, kMu);
@@ -75,8 +78,11 @@ TEST(Gidaspow, ErgunPressureDropOfAPackedBed) {
     const double dpdl = viscous + inertial;
     const double drag = beta * slip;                       // per unit bed volume
     EXPECT_NEAR(drag / (e * dpdl), 1.0, 1e-12) << "U = " << U;
+    worst = std::max(worst, std::abs(drag / (e * dpdl) - 1));
     EXPECT_NEAR((drag + (1 - e) * dpdl) / dpdl, 1.0, 1e-12) << "U = " << U;
   }
+  std::printf("[ measured ] Ergun: max |beta slip / (a_f dp/L) - 1| = %.2e over U = 1e-6..1 m/s\n",
+              worst);
   // Guard that the range really covers both regimes.
   const double lo = 1e-6, hi = 1.0;
   EXPECT_GT(150 * kMu * (1 - e) / (kD * 1.75 * kRho * lo), 1e3);  // viscous/inertial at lo
@@ -134,7 +140,8 @@ TEST(Gidaspow, SmoothBlendIsContinuousStepBlendJumps) {
   }
   // Wen-Yu's own C_d switch at Re = 1000 is a second, small step that no fraction blend
   // removes: 0.44 against 24/1000 (1 + 0.15 1000^0.687) = 0.43825, a jump of +0.40 %.
-  const double a9 = 0.9, slip_re = [&](double re) { return re * kMu / (a9 * kRho * kD); };
+  const double a9 = 0.9;
+  const auto slip_re = [&](double re) { return re * kMu / (a9 * kRho * kD); };
   const double below = step.beta1(a9, kD, slip_re(1000 * (1 - 1e-12)), kRho, kMu);
   const double above = step.beta1(a9, kD, slip_re(1000 * (1 + 1e-12)), kRho, kMu);
   const double cd_lo = 24.0 / 1000 * (1 + 0.15 * std::pow(1000.0, 0.687));
