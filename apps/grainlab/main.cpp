@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
   run->add_option("--set,-s", sets, "override a value: /json/pointer=value (repeatable)");
   run->add_option("--threads,-j", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::NonNegativeNumber);
   run->add_option("--resume", resume, "checkpoint file to resume from");
+  std::vector<std::int64_t> checkpoint_at;
+  run->add_option("--checkpoint-at", checkpoint_at,
+                  "write a mid-stage checkpoint at these run steps (also: kill -USR1 <pid>)");
   run->add_flag("--quiet,-q", quiet, "no progress output");
 
   auto* validate = app.add_subcommand("validate", "check an experiment against the schema and the plugins");
@@ -103,6 +106,7 @@ int main(int argc, char** argv) {
       opt.out_dir = out_dir;
       opt.threads = threads;
       opt.resume = resume;
+      opt.checkpoint_at_steps = checkpoint_at;
       opt.quiet = quiet;
       run_experiment(doc, reg, opt);
     } else if (*validate) {

@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <array>
+#include <iostream>
 #include <map>
 
 #include "../../framework/src/scheduler/checkpoint.hpp"
@@ -45,13 +47,15 @@ json small_doc() {
   })");
 }
 
-json run(json doc, const std::string& out, const std::string& resume = "") {
+json run(json doc, const std::string& out, const std::string& resume = "",
+         std::vector<std::int64_t> checkpoint_at = {}) {
   auto errors = validate_experiment(doc, test::registry());
   EXPECT_TRUE(errors.empty()) << InputError::join(errors);
   RunOptions o;
   o.out_dir = out;
   o.quiet = true;
   o.resume = resume;
+  o.checkpoint_at_steps = checkpoint_at;
   run_experiment(doc, test::registry(), o);
   return doc;
 }
@@ -134,4 +138,40 @@ TEST(Scheduler, MaxStepsWithoutTheConditionIsARunFailure) {
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("/stages/0/max_steps"), std::string::npos) << e.what();
   }
+}
+
+TEST(Scheduler, ResumedInsideAStageContinuesTheStage) {
+  // A checkpoint requested at step 3200, inside stage 'settle' (steps 3000-3500). The
+  // resumed run keeps the checkpoint's forces, springs, servo and sink state and the
+  // stage's step count; its first neighbour build orders the pairs afresh, so sums may
+  // differ in the last bit: positions must agree to 1e-9 of the 12 mm cell after the
+  // remaining 550 steps (a lost spring or a restarted stage would be off by far more),
+  // the stage must end at the same step, and results.h5 must hold the same rows.
+  const auto full = tmpdir("mid_full");
+  run(small_doc(), full.string(), "", {3200});
+  ASSERT_TRUE(fs::exists(full / "checkpoint_step3200.cbor"));
+  const auto part = tmpdir("mid_part");
+  fs::create_directories(part);
+  fs::copy_file(full / "results.h5", part / "results.h5");
+  run(small_doc(), part.string(), (full / "checkpoint_step3200.cbor").string());
+  const auto a = detail::read_checkpoint((full / "checkpoint_2_calm.cbor").string());
+  const auto b = detail::read_checkpoint((part / "checkpoint_2_calm.cbor").string());
+  EXPECT_EQ(a.at("step"), b.at("step"));
+  auto pos = [](const json& c) {
+    std::map<long, std::array<double, 3>> m;
+    const auto& P = c.at("particles");
+    for (std::size_t q = 0; q < P.at("id").size(); ++q)
+      m[P.at("id")[q].get<long>()] = {P.at("x")[q].get<double>(), P.at("y")[q].get<double>(),
+                                      P.at("z")[q].get<double>()};
+    return m;
+  };
+  const auto pa = pos(a), pb = pos(b);
+  ASSERT_EQ(pa.size(), pb.size());
+  double worst = 0;
+  for (const auto& [id, x] : pa)
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(x[k] - pb.at(id)[k]));
+  std::cout << "mid-stage resume: largest position difference " << worst << " m\n";
+  EXPECT_LT(worst, 0.012 * 1e-9);
+  EXPECT_EQ(Hdf5Recorder(part.string(), true).series_rows("macro"),
+            Hdf5Recorder(full.string(), true).series_rows("macro"));
 }

@@ -39,6 +39,9 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     walls.push_back({{"name", w.name}, {"offset", w.offset}, {"speed", w.speed}});
   json j = {{"format", "grainlab-checkpoint-1"},
             {"next_stage", c.next_stage},
+            {"mid_stage", c.mid_stage},
+            {"stage_step", c.stage_step},
+            {"stage_t0", c.stage_t0},
             {"time", c.state->time},
             {"step", c.state->step},
             {"particles", particles_json(c.state->particles)},

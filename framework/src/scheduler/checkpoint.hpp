@@ -11,6 +11,9 @@ namespace grainlab::detail {
 struct Checkpoint {
   const SimState* state = nullptr;
   std::size_t next_stage = 0;  // the stage a resumed run starts with
+  bool mid_stage = false;      // taken inside stage next_stage: resuming continues it
+  std::int64_t stage_step = 0; // steps of that stage already done (mid_stage)
+  double stage_t0 = 0;         // its start time (mid_stage)
   json history;                // DemEngine::save_history()
   json components;             // id -> Component::save()
   json config;                 // the resolved experiment

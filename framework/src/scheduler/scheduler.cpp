@@ -28,7 +28,9 @@ namespace grainlab {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<bool> g_checkpoint_requested{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
+extern "C" void on_sigusr1(int) { g_checkpoint_requested = true; }
 
 // When a component is due: every N steps, every T seconds, or every delta of a metric.
 struct Interval {
@@ -132,11 +134,13 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
 
   // Resume: the state of a checkpoint, and the stage to continue with.
   std::size_t first_stage = 0;
+  bool resume_mid_stage = false;
   json resume_ckpt;
   if (!opt.resume.empty()) {
     resume_ckpt = detail::read_checkpoint(opt.resume);
     detail::restore_state(resume_ckpt, s);
     first_stage = resume_ckpt.at("next_stage").get<std::size_t>();
+    resume_mid_stage = resume_ckpt.value("mid_stage", false);
     const json& cs = resume_ckpt.at("components");
     for (auto& c : inst)
       if (cs.contains(c.id)) c.obj->load(cs.at(c.id));
@@ -164,11 +168,35 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
   const bool checkpoints = outputs.value("checkpoint", true);
 
   g_interrupted = false;
+  g_checkpoint_requested = false;
   auto old_handler = std::signal(SIGINT, on_sigint);
+  auto old_usr1 = std::signal(SIGUSR1, on_sigusr1);
   struct RestoreSignal {
-    decltype(old_handler) h;
-    ~RestoreSignal() { std::signal(SIGINT, h); }
-  } restore_signal{old_handler};
+    decltype(old_handler) h, u;
+    ~RestoreSignal() {
+      std::signal(SIGINT, h);
+      std::signal(SIGUSR1, u);
+    }
+  } restore_signal{old_handler, old_usr1};
+
+  // A checkpoint: at a stage end (next_stage = si + 1) or inside stage si.
+  auto write_ckpt = [&](const fs::path& path, std::size_t next_stage, bool mid, double stage_t0) {
+    detail::Checkpoint ck;
+    ck.state = &s;
+    ck.next_stage = next_stage;
+    ck.mid_stage = mid;
+    ck.stage_step = s.stage_step;
+    ck.stage_t0 = stage_t0;
+    ck.history = engine.save_history();
+    ck.components = json::object();
+    for (auto& c : inst) ck.components[c.id] = c.obj->save();
+    ck.config = doc;
+    rec.flush();
+    ck.series_rows = json::object();
+    for (const auto& g : rec.series_groups()) ck.series_rows[g] = rec.series_rows(g);
+    detail::write_checkpoint(path.string(), ck);
+    return path.string();
+  };
 
   const json& stages = doc.at("stages");
   bool history_loaded = false;
@@ -177,8 +205,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     const json& st = stages[si];
     const std::string sptr = "/stages/" + std::to_string(si);
     s.stage = st.at("name").get<std::string>();
-    s.stage_step = 0;
-    const double stage_t0 = s.time;
+    const bool continuing = resume_mid_stage && si == first_stage;  // resumed inside it
+    s.stage_step = continuing ? resume_ckpt.at("stage_step").get<std::int64_t>() : 0;
+    const double stage_t0 = continuing ? resume_ckpt.at("stage_t0").get<double>() : s.time;
     s.metrics["stage_index"] = double(si);
 
     // Active components, by category.
@@ -204,7 +233,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
 
     // Materials of this stage, then the models' pair tables.
     detail::apply_materials(doc, st.contains("materials") ? &st.at("materials") : nullptr, s);
-    for (Generator* g : generators) g->generate(s);
+    if (!continuing)
+      for (Generator* g : generators) g->generate(s);
     for (ContactModel* m : contacts) m->materials_changed(s.materials, s.walls);
     engine.set_contact_models(contacts);
     if (!history_loaded && !resume_ckpt.is_null()) {
@@ -237,7 +267,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
         " particles)");
 
     // Forces at the stage's start state (springs do not advance), then the first records.
-    engine.setup_forces();
+    // A run resumed inside a stage keeps the checkpoint's forces instead (exactly those of
+    // the uninterrupted run) and records nothing new at its start.
+    if (!continuing) engine.setup_forces();
     auto publish = [&] {
       s.metrics["time"] = s.time;
       s.metrics["stage_time"] = s.time - stage_t0;
@@ -250,7 +282,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     publish();
     for (auto& [c, sink] : sinks) {
       sink->every_step(s);
-      sink->observe(s, rec);
+      if (!continuing) sink->observe(s, rec);
       c->interval.mark(s);
     }
     detail::Progress progress(s.stage, opt.quiet);
@@ -290,12 +322,19 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       if (snap_every > 0 && s.step % snap_every == 0) rec.snapshot(s, s.stage);
       if (flush_every > 0 && s.step % flush_every == 0) rec.flush();
       progress.update(cond.progress(s, s.time - stage_t0), s.step);
-      if (g_interrupted) {
-        for (auto& [c, sink] : sinks) sink->observe(s, rec);
-        rec.snapshot(s, "interrupted");
-        rec.flush();
-        throw RunError("interrupted at step " + std::to_string(s.step) + " (stage '" + s.stage +
-                       "'); results flushed to " + rec.path());
+      const bool asked = g_checkpoint_requested.exchange(false) ||
+                         std::find(opt.checkpoint_at_steps.begin(), opt.checkpoint_at_steps.end(),
+                                   s.step) != opt.checkpoint_at_steps.end();
+      if (asked || g_interrupted) {
+        const auto path = write_ckpt(fs::path(opt.out_dir) / ("checkpoint_step" + std::to_string(s.step) + ".cbor"),
+                                     si, true, stage_t0);
+        log("checkpoint at step " + std::to_string(s.step) + ": " + path);
+        if (g_interrupted) {
+          rec.snapshot(s, "interrupted");
+          rec.flush();
+          throw RunError("interrupted at step " + std::to_string(s.step) + " (stage '" + s.stage +
+                         "'); results flushed to " + rec.path() + "; continue with --resume " + path);
+        }
       }
     }
     progress.finish(s.step);
@@ -305,21 +344,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     for (Instance* c : active) c->obj->stage_end(s);
     rec.snapshot(s, s.stage);
     rec.flush();
-    if (checkpoints) {
-      detail::Checkpoint ck;
-      ck.state = &s;
-      ck.next_stage = si + 1;
-      ck.history = engine.save_history();
-      ck.components = json::object();
-      for (auto& c : inst) ck.components[c.id] = c.obj->save();
-      ck.config = doc;
-      rec.flush();
-      ck.series_rows = json::object();
-      for (const auto& g : rec.series_groups()) ck.series_rows[g] = rec.series_rows(g);
-      const std::string path =
-          (fs::path(opt.out_dir) / ("checkpoint_" + std::to_string(si) + "_" + s.stage + ".cbor")).string();
-      detail::write_checkpoint(path, ck);
-    }
+    if (checkpoints)
+      write_ckpt(fs::path(opt.out_dir) / ("checkpoint_" + std::to_string(si) + "_" + s.stage + ".cbor"),
+                 si + 1, false, stage_t0);
     std::ostringstream o;
     o << "stage '" << s.stage << "' done at step " << s.step << ", t = " << s.time
       << " s; neighbour rebuilds " << engine.stats().rebuilds << ", candidate pairs "
