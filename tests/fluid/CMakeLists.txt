@@ -1,1 +1,1 @@
-grainlab_add_test(fluid_tests SOURCES test_lumped_undrained.cpp ../engine/engine_fixture.cpp)
+grainlab_add_test(fluid_tests SOURCES test_lumped_undrained.cpp test_uniform_flow.cpp ../engine/engine_fixture.cpp)

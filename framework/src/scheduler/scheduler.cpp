@@ -278,6 +278,11 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       s.metrics["kinetic_energy"] = engine.kinetic_energy();
       s.metrics["max_overlap_fraction"] = engine.max_overlap_fraction();
       s.metrics["contacts"] = double(engine.stats().contacts);
+      for (const auto& w : s.walls.list) {  // the load each wall carries (N)
+        s.metrics["wall_force_" + w.name + "_x"] = w.force[0];
+        s.metrics["wall_force_" + w.name + "_y"] = w.force[1];
+        s.metrics["wall_force_" + w.name + "_z"] = w.force[2];
+      }
     };
     publish();
     for (auto& [c, sink] : sinks) {

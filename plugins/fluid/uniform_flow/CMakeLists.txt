@@ -1,0 +1,1 @@
+grainlab_add_plugin(fluid/uniform_flow SOURCES uniform_flow.cpp)

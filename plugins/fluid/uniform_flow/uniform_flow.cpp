@@ -1,0 +1,112 @@
+// fluid/uniform_flow: a prescribed steady flow through the whole cell (a permeameter),
+// the cheapest drained fluid that loads the grains. One fluid fraction for the cell,
+// a_f = 1 - V_solids / V_cell; interstitial velocity u_f = U / a_f from the superficial
+// velocity U. Per particle (CFDEMcoupling's form, physics.md Eqs. 20-23):
+//     drag        f_d = V_p beta / (1 - a_f) (u_f - v_p)     beta from the `drag` law
+//     gradient    f_p = -V_p grad p,   with the steady momentum balance of the fluid
+//                 -a_f grad p = beta (u_f - <v_p>)  (the fluid's own inertia neglected)
+// so a fixed bed carries V_cell dp/L in total: Ergun's pressure drop when the drag law is
+// Ergun's. The mean pressure is the outlet's: no pore pressure on the walls.
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "grainlab/errors.hpp"
+#include "grainlab/plugin.hpp"
+
+namespace {
+
+using namespace grainlab;
+
+class UniformFlow : public FluidSolver {
+ public:
+  void setup(Setup& s) override {
+    const auto u = s.params.nums("velocity");
+    if (u.size() != 3) throw InputError(s.params.pointer() + "/velocity: give [Ux, Uy, Uz]");
+    U_ = {u[0], u[1], u[2]};
+    rho_ = s.params.num("rho_f");
+    mu_ = s.params.num("mu_f");
+    gradp_ = s.params.flag("pressure_gradient_force");
+    ptr_ = s.pointer;
+    drag_ = dynamic_cast<DragLaw*>(s.use("drag"));
+    if (!drag_)
+      throw InputError(ptr_ + "/uses/drag: fluid/uniform_flow needs a drag law component "
+                       "(e.g. {\"drag\": \"<id of a drag/gidaspow component>\"})");
+  }
+
+  void advance(SimState& s, double) override {
+    Particles& P = s.particles;
+    const std::size_t n = P.size();
+    if (!s.walls.cell.present)
+      throw InputError(ptr_ + ": fluid/uniform_flow needs a closed cuboid cell (six walls)");
+    const double vcell = s.walls.volume(), vs = P.solid_volume();
+    const double af = 1 - vs / vcell;
+    if (!(af > 0 && af < 1))
+      throw RunError(ptr_ + ": fluid fraction " + std::to_string(af) + " outside (0, 1)");
+    const std::array<double, 3> uf{U_[0] / af, U_[1] / af, U_[2] / af};
+    a_f_.assign(n, af);
+    d_.resize(n);
+    slip_.resize(n);
+    beta_.resize(n);
+    for (std::size_t a = 0; a < n; ++a) {
+      d_[a] = 2 * P.radius[a];
+      const double sx = uf[0] - P.vx[a], sy = uf[1] - P.vy[a], sz = uf[2] - P.vz[a];
+      slip_[a] = std::sqrt(sx * sx + sy * sy + sz * sz);
+    }
+    drag_->beta(DragInput{a_f_, d_, slip_, rho_, mu_}, beta_);
+    // Drag on each particle and the cell's mean exchange (for the pressure gradient).
+    std::array<double, 3> exchange{0, 0, 0};
+    std::array<double, 3> total{0, 0, 0};
+    for (std::size_t a = 0; a < n; ++a) {
+      const double vp = 4.0 / 3.0 * M_PI * P.radius[a] * P.radius[a] * P.radius[a];
+      const double c = vp * beta_[a] / (1 - af);
+      const double f[3] = {c * (uf[0] - P.vx[a]), c * (uf[1] - P.vy[a]), c * (uf[2] - P.vz[a])};
+      P.fx[a] += f[0]; P.fy[a] += f[1]; P.fz[a] += f[2];
+      for (int k = 0; k < 3; ++k) { exchange[k] += f[k]; total[k] += f[k]; }
+    }
+    if (gradp_) {
+      // -grad p = exchange per cell volume / a_f; on a particle: V_p (-grad p)
+      for (std::size_t a = 0; a < n; ++a) {
+        const double vp = 4.0 / 3.0 * M_PI * P.radius[a] * P.radius[a] * P.radius[a];
+        const double f[3] = {vp * exchange[0] / (vcell * af), vp * exchange[1] / (vcell * af),
+                             vp * exchange[2] / (vcell * af)};
+        P.fx[a] += f[0]; P.fy[a] += f[1]; P.fz[a] += f[2];
+        for (int k = 0; k < 3; ++k) total[k] += f[k];
+      }
+    }
+    s.metrics["fluid_fraction"] = af;
+    s.metrics["fluid_force_x"] = total[0];
+    s.metrics["fluid_force_y"] = total[1];
+    s.metrics["fluid_force_z"] = total[2];
+    s.metrics["pressure_gradient"] = std::sqrt(exchange[0] * exchange[0] + exchange[1] * exchange[1] +
+                                               exchange[2] * exchange[2]) / (vcell * af);
+  }
+
+  double pore_pressure() const override { return 0.0; }
+
+ private:
+  std::array<double, 3> U_{0, 0, 0};
+  double rho_ = 1000, mu_ = 1e-3;
+  bool gradp_ = true;
+  std::string ptr_;
+  DragLaw* drag_ = nullptr;
+  std::vector<double> a_f_, d_, slip_, beta_;
+};
+
+PluginInfo info() {
+  return make_plugin<UniformFlow>(
+      "fluid/uniform_flow", "1.0",
+      "Prescribed steady flow through the cell (a permeameter): one fluid fraction for the "
+      "cell, drag from the `uses: drag` law on every particle, and the pressure-gradient "
+      "force of the steady fluid momentum balance. Publishes fluid_fraction, "
+      "fluid_force_x/y/z, pressure_gradient.",
+      {P("velocity", ParamType::NumberArray, "m/s", "superficial fluid velocity [Ux, Uy, Uz]").size(3),
+       P("rho_f", ParamType::Number, "kg/m^3", "fluid density").def(1000.0).min(0, true),
+       P("mu_f", ParamType::Number, "Pa s", "fluid dynamic viscosity").def(1e-3).min(0, true),
+       P("pressure_gradient_force", ParamType::Bool, "",
+         "add -V_p grad p (steady momentum balance) to the drag").def(true)});
+}
+
+}  // namespace
+
+GRAINLAB_PLUGIN(info)
