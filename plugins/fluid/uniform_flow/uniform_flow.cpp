@@ -9,6 +9,7 @@
 // Ergun's. The mean pressure is the outlet's: no pore pressure on the walls.
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "grainlab/errors.hpp"
@@ -58,7 +59,7 @@ class UniformFlow : public FluidSolver {
     std::array<double, 3> exchange{0, 0, 0};
     std::array<double, 3> total{0, 0, 0};
     for (std::size_t a = 0; a < n; ++a) {
-      const double vp = 4.0 / 3.0 * M_PI * P.radius[a] * P.radius[a] * P.radius[a];
+      const double vp = 4.0 / 3.0 * std::numbers::pi * P.radius[a] * P.radius[a] * P.radius[a];
       const double c = vp * beta_[a] / (1 - af);
       const double f[3] = {c * (uf[0] - P.vx[a]), c * (uf[1] - P.vy[a]), c * (uf[2] - P.vz[a])};
       P.fx[a] += f[0]; P.fy[a] += f[1]; P.fz[a] += f[2];
@@ -67,7 +68,7 @@ class UniformFlow : public FluidSolver {
     if (gradp_) {
       // -grad p = exchange per cell volume / a_f; on a particle: V_p (-grad p)
       for (std::size_t a = 0; a < n; ++a) {
-        const double vp = 4.0 / 3.0 * M_PI * P.radius[a] * P.radius[a] * P.radius[a];
+        const double vp = 4.0 / 3.0 * std::numbers::pi * P.radius[a] * P.radius[a] * P.radius[a];
         const double f[3] = {vp * exchange[0] / (vcell * af), vp * exchange[1] / (vcell * af),
                              vp * exchange[2] / (vcell * af)};
         P.fx[a] += f[0]; P.fy[a] += f[1]; P.fz[a] += f[2];
