@@ -1,6 +1,14 @@
 #include "engine_fixture.hpp"
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+
+#include "grainlab/errors.hpp"
+#include "grainlab/experiment.hpp"
+#include "grainlab/scheduler.hpp"
 
 namespace grainlab::test {
 
@@ -80,6 +88,27 @@ Models make_models(SimState& s, bool with_rolling) {
   m.hertz = make("contact/hertz_mindlin", json::object());
   if (with_rolling) m.rolling = make("contact/epsd_rolling", json{{"stiffness", "epsd"}});
   return m;
+}
+
+std::string run_quietly(json doc, const std::string& tag) {
+  auto errors = validate_experiment(doc, registry());
+  if (!errors.empty()) throw InputError(errors);
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("grainlab_" + tag + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  RunOptions o;
+  o.out_dir = out.string();
+  o.quiet = true;
+  run_experiment(doc, registry(), o);
+  return out.string();
+}
+
+double checkpoint_cell_volume(const json& c) {
+  const auto& w = c.at("walls");  // upper walls' offsets are negated face positions
+  double v = 1;
+  for (int a = 0; a < 3; ++a)
+    v *= -w[2 * a + 1].at("offset").get<double>() - w[2 * a].at("offset").get<double>();
+  return v;
 }
 
 }  // namespace grainlab::test

@@ -23,4 +23,10 @@ struct Models {
 };
 Models make_models(SimState& s, bool rolling);
 
+// Validates (expecting no errors) and runs an experiment quietly into a fresh temporary
+// folder named after `tag`; returns the folder.
+std::string run_quietly(json doc, const std::string& tag);
+// Volume of the cuboid cell stored in a checkpoint (walls x_lo, x_hi, y_lo, y_hi, z_lo, z_hi).
+double checkpoint_cell_volume(const json& checkpoint);
+
 }  // namespace grainlab::test

@@ -48,28 +48,12 @@ TEST(LumpedUndrained, SealedSamplePorePressureFollowsFluidMassConservation) {
   // from the checkpoint's walls and radii, it must match the run's u to round-off
   // (1e-9 relative). The linear form u = K_f eps_v / n0 (physics.md: 576 kPa for
   // eps_v = 1e-4 at n = 0.394) differs from it by O(eps_v / n0) ~ 1e-3: bound 5e-3.
-  json doc = sealed_doc(1.0, 100);
-  auto errors = validate_experiment(doc, test::registry());
-  ASSERT_TRUE(errors.empty()) << InputError::join(errors);
-  const auto out = fs::temp_directory_path() / ("grainlab_sealed_" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  RunOptions o;
-  o.out_dir = out.string();
-  o.quiet = true;
-  run_experiment(doc, test::registry(), o);
-
+  const fs::path out = test::run_quietly(sealed_doc(1.0, 100), "sealed");
   const auto c0 = detail::read_checkpoint((out / "checkpoint_0_generate.cbor").string());
   const auto c1 = detail::read_checkpoint((out / "checkpoint_1_squeeze.cbor").string());
   double vs = 0;
   for (const auto& r : c1.at("particles").at("radius")) vs += 4.0 / 3.0 * std::numbers::pi * std::pow(r.get<double>(), 3);
-  auto volume = [](const json& c) {
-    const auto& w = c.at("walls");  // x_lo, x_hi, y_lo, y_hi, z_lo, z_hi: offsets, upper ones negated
-    double v = 1;
-    for (int a = 0; a < 3; ++a)
-      v *= -w[2 * a + 1].at("offset").get<double>() - w[2 * a].at("offset").get<double>();
-    return v;
-  };
-  const double v0 = volume(c0), v1 = volume(c1);
+  const double v0 = test::checkpoint_cell_volume(c0), v1 = test::checkpoint_cell_volume(c1);
   const double vp0 = v0 - vs, vp1 = v1 - vs;
   const double kf = 1000 / 4.4e-7;
   const double u_exact = kf * (vp0 / vp1 - 1);

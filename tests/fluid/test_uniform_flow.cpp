@@ -54,15 +54,7 @@ TEST(UniformFlow, FixedBedCarriesErgunsPressureDrop) {
     ]
   })");
   doc["components"][0]["params"] = {{"file", csv.string()}, {"material", "sand"}};
-  auto errors = validate_experiment(doc, test::registry());
-  ASSERT_TRUE(errors.empty()) << InputError::join(errors);
-  const auto out = fs::temp_directory_path() / ("grainlab_perm_" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  RunOptions o;
-  o.out_dir = out.string();
-  o.quiet = true;
-  run_experiment(doc, test::registry(), o);
-
+  const fs::path out = test::run_quietly(doc, "permeameter");
   const auto c = detail::read_checkpoint((out / "checkpoint_0_flow.cbor").string());
   const auto& m = c.at("metrics");
   const double a = m.at("fluid_fraction").get<double>();
@@ -77,10 +69,7 @@ TEST(UniformFlow, FixedBedCarriesErgunsPressureDrop) {
   const double d32 = s3 / s2, U = 0.01, mu = 1e-3, rho = 1000;
   const double dpdl = 150 * mu * (1 - a) * (1 - a) * U / (a * a * a * d32 * d32) +
                       1.75 * rho * (1 - a) * U * U / (a * a * a * d32);
-  const auto& w = c.at("walls");
-  double vcell = 1;
-  for (int k = 0; k < 3; ++k)
-    vcell *= -w[2 * k + 1].at("offset").get<double>() - w[2 * k].at("offset").get<double>();
+  const double vcell = test::checkpoint_cell_volume(c);
   std::cout << "permeameter: a_f " << a << ", fluid force " << fz << " N, Ergun V dp/L "
             << vcell * dpdl << " N, walls " << walls << " N\n";
   ASSERT_LT(a, 0.8);  // the Ergun branch
