@@ -179,3 +179,25 @@ TEST(Engine, NonFiniteStateStopsWithDiagnostic) {
   e.step();
   EXPECT_THROW(e.check_health(), RunError);
 }
+
+TEST(Engine, ParticleLeavingTheDomainIsNamedWithItsWall) {
+  // A particle 10 radii beyond the upper z wall (margin: 4 x the largest radius).
+  SimState s;
+  add_sand(s);
+  cube_walls(s, 0.01);
+  s.particles.add(1, 0.005, 0.005, 0.005, 5e-4, 2670, 0);
+  s.particles.add(2, 0.005, 0.005, 0.015, 5e-4, 2670, 0);
+  s.dt = 1e-6;
+  auto m = make_models(s, false);
+  DemEngine e(s, {});
+  e.set_contact_models(m.list());
+  e.setup_forces();
+  try {
+    e.check_health();
+    FAIL() << "no error raised";
+  } catch (const RunError& err) {
+    const std::string msg = err.what();
+    EXPECT_NE(msg.find("left the domain through wall 'z_hi'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("particle id 2"), std::string::npos) << msg;
+  }
+}

@@ -586,12 +586,32 @@ void DemEngine::check_health() const {
       << ") m, step " << m.s.step << ", t = " << m.s.time << " s";
     return o.str();
   };
-  for (std::size_t a = 0; a < P.size(); ++a) {
+  // Parallel scans; the lowest offending index is reported, whatever the thread count.
+  const std::size_t n = P.size(), none = std::numeric_limits<std::size_t>::max();
+  std::size_t bad = none;
+#pragma omp parallel for schedule(static) reduction(min : bad)
+  for (std::size_t a = 0; a < n; ++a)
     if (!std::isfinite(P.x[a] + P.y[a] + P.z[a] + P.vx[a] + P.vy[a] + P.vz[a] + P.fx[a] +
                        P.fy[a] + P.fz[a] + P.wx[a] + P.wy[a] + P.wz[a]))
-      throw RunError("numerical blow-up: non-finite state for " + where(a) +
-                     "; the time step is probably above critical");
-  }
+      bad = std::min(bad, a);
+  if (bad != none)
+    throw RunError("numerical blow-up: non-finite state for " + where(bad) +
+                   "; the time step is probably above critical");
+  // Escape (checked before overlaps: an escaped particle also overlaps its wall hugely).
+  const double margin = m.opt.escape_margin > 0 ? m.opt.escape_margin : 4 * m.rmax;
+  const auto& W = m.s.walls.list;
+  const std::size_t nw = W.size();
+  std::size_t out = none;  // particle * nw + wall
+#pragma omp parallel for schedule(static) reduction(min : out)
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t k = 0; k < nw; ++k) {
+      const auto& w = W[k];
+      if (w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset < -margin)
+        out = std::min(out, a * nw + k);
+    }
+  if (out != none)
+    throw RunError("particle left the domain through wall '" + W[out % nw].name + "': " +
+                   where(out / nw) + "; the contact stiffness or time step cannot hold it");
   if (m.worst_overlap > m.opt.max_overlap_fraction) {
     // name the worst pair
     double worst = 0; std::size_t who = 0;
@@ -608,16 +628,6 @@ void DemEngine::check_health() const {
       << m.opt.max_overlap_fraction << ", /dem/max_overlap_fraction) for " << where(who)
       << "; reduce the time step or the loading rate, or check the stiffness";
     throw RunError(o.str());
-  }
-  // Escape: a particle beyond a wall by more than the margin has left the domain.
-  const double margin = m.opt.escape_margin > 0 ? m.opt.escape_margin : 4 * m.rmax;
-  for (const auto& w : m.s.walls.list) {
-    for (std::size_t a = 0; a < P.size(); ++a) {
-      const double d = w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset;
-      if (d < -margin)
-        throw RunError("particle left the domain through wall '" + w.name + "': " + where(a) +
-                       "; the contact stiffness or time step cannot hold it");
-    }
   }
 }
 
