@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 
 #include "engine_fixture.hpp"
 #include "grainlab/errors.hpp"
@@ -46,6 +47,14 @@ struct Scene {
     return out;
   }
 };
+
+// An engine on `s` with the models attached and the starting forces computed.
+std::unique_ptr<DemEngine> started_engine(SimState& s, const Models& m) {
+  auto e = std::make_unique<DemEngine>(s, EngineOptions{});
+  e->set_contact_models(m.list());
+  e->setup_forces();
+  return e;
+}
 
 }  // namespace
 
@@ -107,9 +116,8 @@ TEST(Engine, PairForcesConserveMomentum) {
   random_cloud(s, 200, 0.016, 1e-3, 1.0, 7);
   s.dt = 2e-6;
   auto m = make_models(s, true);
-  DemEngine e(s, {});
-  e.set_contact_models(m.list());
-  e.setup_forces();
+  auto engine = started_engine(s, m);
+  DemEngine& e = *engine;
   auto momentum = [&] {
     std::array<double, 4> p{0, 0, 0, 0};
     for (std::size_t a = 0; a < s.particles.size(); ++a) {
@@ -149,9 +157,8 @@ TEST(Engine, OverlapExplosionStopsWithDiagnostic) {
   s.particles.add(2, 2.2e-3, 0, 0, 1e-3, 2670, 0, -25, 0, 0);
   s.dt = 1e-6;
   auto m = make_models(s, false);
-  DemEngine e(s, {});
-  e.set_contact_models(m.list());
-  e.setup_forces();
+  auto engine = started_engine(s, m);
+  DemEngine& e = *engine;
   try {
     for (int k = 0; k < 200; ++k) {
       e.step();
@@ -173,9 +180,8 @@ TEST(Engine, NonFiniteStateStopsWithDiagnostic) {
   s.particles.vx[0] = std::nan("");
   s.dt = 1e-6;
   auto m = make_models(s, false);
-  DemEngine e(s, {});
-  e.set_contact_models(m.list());
-  e.setup_forces();
+  auto engine = started_engine(s, m);
+  DemEngine& e = *engine;
   e.step();
   EXPECT_THROW(e.check_health(), RunError);
 }
@@ -189,9 +195,8 @@ TEST(Engine, ParticleLeavingTheDomainIsNamedWithItsWall) {
   s.particles.add(2, 0.005, 0.005, 0.015, 5e-4, 2670, 0);
   s.dt = 1e-6;
   auto m = make_models(s, false);
-  DemEngine e(s, {});
-  e.set_contact_models(m.list());
-  e.setup_forces();
+  auto engine = started_engine(s, m);
+  DemEngine& e = *engine;
   try {
     e.check_health();
     FAIL() << "no error raised";
