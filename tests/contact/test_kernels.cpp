@@ -1,8 +1,6 @@
 // Contact kernels on hand-made batches (no engine): exact values of one evaluation,
-// history reset and rotation, error messages, thread independence, time-step estimates,
+// history rotation, error messages, slicing independence, time-step estimates,
 // and the linear spring-dashpot's restitution and duration.
-#include <omp.h>
-
 #include <cmath>
 #include <random>
 
@@ -20,7 +18,6 @@ struct Owned {
   std::vector<double> nx, ny, nz, ov, reff, meff, vx, vy, vz, wx, wy, wz;
   std::vector<double> fn, ftx, fty, ftz, mx, my, mz, kn;
   std::vector<std::vector<double>> hist;
-  std::vector<std::uint32_t> act;  // touching pairs, as the engine lists them
   explicit Owned(std::size_t n_, std::size_t cols = 6)
       : n(n_), i(n_), j(n_), pt(n_, 0), nx(n_), ny(n_), nz(n_, 1), ov(n_), reff(n_, 5e-4),
         meff(n_, 1e-5), vx(n_), vy(n_), vz(n_), wx(n_), wy(n_), wz(n_), fn(n_), ftx(n_),
@@ -33,10 +30,6 @@ struct Owned {
     b.vx = vx; b.vy = vy; b.vz = vz; b.wrx = wx; b.wry = wy; b.wrz = wz;
     b.fn = fn; b.ftx = ftx; b.fty = fty; b.ftz = ftz; b.mx = mx; b.my = my; b.mz = mz; b.kn = kn;
     for (auto& h : hist) b.history.emplace_back(h);
-    act.clear();
-    for (std::size_t k = 0; k < n; ++k)
-      if (ov[k] > 0) act.push_back(static_cast<std::uint32_t>(k));
-    b.active = act;
     return b;
   }
   void zero_outputs() {
@@ -54,12 +47,11 @@ TEST(Kernels, OneHertzEvaluationIsExact) {
                        {"mu_r", 0.0}, {"eta_r", 0.0}});
   auto hm = ct::make_model("contact/hertz_mindlin", ct::json::object(), sc.s);
   hm.m->materials_changed(sc.s.materials, sc.s.walls);
-  Owned o(3);
-  o.pt = {0, 1, 0};            // sand-sand, sand-wall, sand-sand
-  o.ov = {1e-6, 1e-6, -1e-7};  // the third is not touching and holds stale history
-  o.vz = {-0.1, -0.1, 0};
-  o.vx = {1e-3, 1e-3, 0};
-  o.hist[0][2] = 1e-7;
+  Owned o(2);
+  o.pt = {0, 1};  // sand-sand, sand-wall
+  o.ov = {1e-6, 1e-6};
+  o.vz = {-0.1, -0.1};
+  o.vx = {1e-3, 1e-3};
   auto b = o.bind(&sc.s.particles, 1e-7, 2);
   hm.m->compute(b, 0);
   const double Es = ct::e_star(1e8, 0.3, 1e8, 0.3);
@@ -72,10 +64,6 @@ TEST(Kernels, OneHertzEvaluationIsExact) {
   EXPECT_DOUBLE_EQ(o.kn[1], 4.0 / 3.0 * ct::e_star(1e8, 0.3, 2e8, 0.25) * std::sqrt(5e-10));
   EXPECT_EQ(o.ftx[1], 0.0);
   EXPECT_NE(o.ftx[0], 0.0);
-  // not touching: not in the active list, so the model leaves it alone (no force; the
-  // engine releases its spring, tested in tests/engine)
-  EXPECT_EQ(o.fn[2], 0.0);
-  EXPECT_EQ(o.kn[2], 0.0);
 }
 
 TEST(Kernels, HistoryRotationProjectOrRescale) {
@@ -155,8 +143,10 @@ TEST(Kernels, RollingStiffnessSettings) {
   EXPECT_NEAR(ratio({{"stiffness", "coefficient"}, {"c_r", 0.3}}), 0.3, 1e-12);
 }
 
-TEST(Kernels, ThreadCountDoesNotChangeResults) {
-  // Each contact is independent, so 1 and 2 threads must agree bitwise.
+TEST(Kernels, SlicedBatchGivesTheSameResults) {
+  // The engine calls each model on consecutive slices of a step's contacts (from several
+  // threads). Each contact is independent, so the whole batch at once and the batch in
+  // slices of 37 pairs must agree bitwise, three steps running (history included).
   ct::Scene sc;
   sc.material("sand", kSand);
   const std::size_t n = 20000;
@@ -165,8 +155,7 @@ TEST(Kernels, ThreadCountDoesNotChangeResults) {
   auto ep = ct::make_model("contact/epsd_rolling", ct::json::object(), sc.s);
   hm.m->materials_changed(sc.s.materials, sc.s.walls);
   ep.m->materials_changed(sc.s.materials, sc.s.walls);
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
+  auto run = [&](std::size_t slice) {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1, 1);
     Owned o(n);
@@ -174,25 +163,38 @@ TEST(Kernels, ThreadCountDoesNotChangeResults) {
       o.i[k] = 2 * k; o.j[k] = 2 * k + 1;
       double x = u(rng), y = u(rng), z = u(rng), l = std::sqrt(x * x + y * y + z * z);
       o.nx[k] = x / l; o.ny[k] = y / l; o.nz[k] = z / l;
-      o.ov[k] = 1e-6 * u(rng);
+      o.ov[k] = 1e-6 * (1.01 + u(rng));  // all touching, as the engine hands them
       o.vx[k] = u(rng); o.vy[k] = u(rng); o.vz[k] = u(rng);
       o.wx[k] = 100 * u(rng); o.wy[k] = 100 * u(rng); o.wz[k] = 100 * u(rng);
       for (auto& h : o.hist) h[k] = 1e-7 * u(rng);
     }
-    auto b = o.bind(&sc.s.particles, 1e-6);
+    const ContactBatch whole = o.bind(&sc.s.particles, 1e-6);
     for (int s = 0; s < 3; ++s) {
       o.zero_outputs();
-      hm.m->compute(b, 0);
-      ep.m->compute(b, 3);
+      for (std::size_t q0 = 0; q0 < n; q0 += slice) {
+        const std::size_t m = std::min(slice, n - q0);
+        ContactBatch b = whole;
+        b.n = m;
+        b.i = whole.i.subspan(q0, m); b.j = whole.j.subspan(q0, m);
+        b.pair_type = whole.pair_type.subspan(q0, m);
+        for (auto* f : {&b.nx, &b.ny, &b.nz, &b.overlap, &b.reff, &b.meff, &b.vx, &b.vy, &b.vz,
+                        &b.wrx, &b.wry, &b.wrz})
+          *f = f->subspan(q0, m);
+        for (auto* f : {&b.fn, &b.ftx, &b.fty, &b.ftz, &b.mx, &b.my, &b.mz, &b.kn})
+          *f = f->subspan(q0, m);
+        for (auto& h : b.history) h = h.subspan(q0, m);
+        hm.m->compute(b, 0);
+        ep.m->compute(b, 3);
+      }
     }
     return o;
   };
-  const Owned a = run(1), c = run(2);
-  omp_set_num_threads(1);
+  const Owned a = run(n), c = run(37);
   EXPECT_EQ(a.fn, c.fn);
   EXPECT_EQ(a.ftx, c.ftx);
   EXPECT_EQ(a.mz, c.mz);
   EXPECT_EQ(a.hist, c.hist);
+  EXPECT_NE(a.mz[5], 0.0);
 }
 
 TEST(Kernels, CriticalTimeSteps) {

@@ -1,8 +1,8 @@
 #pragma once
-// The contact batch: every candidate pair of the neighbour list, as flat arrays.
+// The contact batch: the touching pairs of one step, as flat arrays.
 // The framework fills identity and geometry; contact plugins read those, keep their history
-// columns, and write the force and couple outputs. One call per model per batch per step,
-// never one virtual call per contact.
+// columns, and write the force and couple outputs. One call per model per batch, never one
+// virtual call per contact.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -11,9 +11,16 @@ namespace grainlab {
 
 struct Particles;
 
+// Every pair in a batch touches (overlap > 0): the framework tests the Verlet candidates
+// and hands the models only the contacts, in a compact order (by particle i, then j).
+// During a step the engine calls each model on consecutive slices of the step's batch (a
+// few hundred pairs each, so they stay in cache), possibly from several threads at once:
+// compute() must only write the batch it is given and must not open a parallel region of
+// its own. Between steps, s.pp and s.pw span the whole step's contacts for readers.
+//
 // Convention (LIGGGHTS'): forces are those on i from j; n is the unit vector from j to i
-// (for a wall: the wall normal); overlap > 0 while touching; v is the relative velocity at
-// the contact point v_i - v_j - (R_i w_i + R_j w_j) x n  (wall: v_i - v_wall - R_i w_i x n);
+// (for a wall: the wall normal); overlap > 0; v is the relative velocity at the contact
+// point v_i - v_j - (R_i w_i + R_j w_j) x n  (wall: v_i - v_wall - R_i w_i x n);
 // wr is the relative angular velocity w_i - w_j (wall: w_i).
 struct ContactBatch {
   bool wall = false;           // j indexes walls, not particles
@@ -33,12 +40,10 @@ struct ContactBatch {
   // m: a pure couple on i (j receives -m); kn: the normal secant stiffness (composition).
   std::span<double> fn, ftx, fty, ftz, mx, my, mz, kn;
 
-  // Indices of the touching pairs (overlap > 0), ascending: models loop over these only.
-  // The framework releases (zeroes) the history of a pair when it stops touching.
-  std::span<const std::uint32_t> active;
-
-  // History columns owned by the framework: survive neighbour rebuilds and reordering.
-  // A model gets its columns at [history_base, history_base + its declared count).
+  // History columns owned by the framework, indexed like the batch: the framework carries
+  // each pair's values from step to step (across neighbour rebuilds and particle
+  // reordering) and starts a new contact at zero. A model gets its columns at
+  // [history_base, history_base + its declared count).
   std::vector<std::span<double>> history;
 
   bool touching(std::size_t k) const { return overlap[k] > 0; }

@@ -54,7 +54,7 @@ void EpsdRolling::materials_changed(const Materials& m, const Walls&) {
 }
 
 void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
-  if (b.active.empty()) return;
+  if (b.n == 0) return;
   if (b.n_materials != n_mat_)
     throw RunError("contact/epsd_rolling: batch has " + std::to_string(b.n_materials) +
                    " materials, the model's tables " + std::to_string(n_mat_));
@@ -74,14 +74,12 @@ void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
   const double* rad = b.particles->radius.data();
   const double dt = b.dt;
   const bool wall = b.wall;
-  // touching pairs only; the framework releases the history of pairs that separate
-  const std::uint32_t* act = b.active.data();
-  const long n = static_cast<long>(b.active.size());
+  // every pair of the batch touches; the engine may call this on slices from several
+  // threads at once, so the loop is serial and writes only the batch
+  const std::size_t n = b.n;
   long bad = -1;  // a touching pair without a normal stiffness (config error)
 
-#pragma omp parallel for schedule(static) reduction(max : bad)
-  for (long q = 0; q < n; ++q) {
-    const std::size_t k = act[q];
+  for (std::size_t k = 0; k < n; ++k) {
     const double knk = kn[k];
     if (!(knk > 0)) {
       bad = static_cast<long>(k);
@@ -120,9 +118,8 @@ void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
   }
   if (bad >= 0)
     throw RunError(std::string("contact/epsd_rolling: touching ") +
-                   (wall ? "particle-wall" : "particle-particle") + " pair " +
-                   std::to_string(bad) + " (particle " + std::to_string(I[bad]) +
-                   ") has normal stiffness kn = 0: the rolling model needs a normal contact "
+                   (wall ? "particle-wall" : "particle-particle") + " contact of particle id " +
+                   std::to_string(b.particles->id[I[bad]]) + " has normal stiffness kn = 0: the rolling model needs a normal contact "
                    "model (e.g. contact/hertz_mindlin) before it in the stage's components");
 }
 

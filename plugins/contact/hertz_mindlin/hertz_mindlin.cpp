@@ -58,7 +58,7 @@ void HertzMindlin::materials_changed(const Materials& m, const Walls&) {
 }
 
 void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
-  if (b.active.empty()) return;
+  if (b.n == 0) return;
   if (b.n_materials != n_mat_)
     throw RunError("contact/hertz_mindlin: batch has " + std::to_string(b.n_materials) +
                    " materials, the model's tables " + std::to_string(n_mat_) +
@@ -75,13 +75,11 @@ void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
   double* kno = b.kn.data();
   const double dt = b.dt;
   const bool limit = limit_force, rescale = rescale_history, cap_total = coulomb_on_total;
-  // touching pairs only; the framework releases the history of pairs that separate
-  const std::uint32_t* act = b.active.data();
-  const long n = static_cast<long>(b.active.size());
+  // every pair of the batch touches; the engine may call this on slices from several
+  // threads at once, so the loop is serial and writes only the batch
+  const std::size_t n = b.n;
 
-#pragma omp parallel for schedule(static)
-  for (long q = 0; q < n; ++q) {
-    const std::size_t k = act[q];
+  for (std::size_t k = 0; k < n; ++k) {
     const double d = ov[k];
     const HertzPair& p = tab[pt[k]];
     const double ex = nx[k], ey = ny[k], ez = nz[k];

@@ -45,7 +45,7 @@ void LinearSpringDashpot::materials_changed(const Materials& m, const Walls&) {
 }
 
 void LinearSpringDashpot::compute(ContactBatch& b, std::size_t base) {
-  if (b.active.empty()) return;
+  if (b.n == 0) return;
   if (b.n_materials != n_mat_)
     throw RunError("contact/linear_spring_dashpot: batch has " + std::to_string(b.n_materials) +
                    " materials, the model's tables " + std::to_string(n_mat_));
@@ -61,13 +61,11 @@ void LinearSpringDashpot::compute(ContactBatch& b, std::size_t base) {
   double* kno = b.kn.data();
   const double dt = b.dt, knc = kn, ktc = kt;
   const bool limit = limit_force;
-  // touching pairs only; the framework releases the history of pairs that separate
-  const std::uint32_t* act = b.active.data();
-  const long n = static_cast<long>(b.active.size());
+  // every pair of the batch touches; the engine may call this on slices from several
+  // threads at once, so the loop is serial and writes only the batch
+  const std::size_t n = b.n;
 
-#pragma omp parallel for schedule(static)
-  for (long q = 0; q < n; ++q) {
-    const std::size_t k = act[q];
+  for (std::size_t k = 0; k < n; ++k) {
     const double d = ov[k];
     const LinearPair& p = tab[pt[k]];
     const double ex = nx[k], ey = ny[k], ez = nz[k];

@@ -1,0 +1,68 @@
+#pragma once
+// The DEM engine's private state, shared by its source files:
+//   neighbour_list.cpp  linked cells, spatial sort, Verlet candidates, history carry-over
+//   force_pass.cpp      per step: contact detection, models, force gather
+//   dem_engine.cpp      integration, health checks, checkpoints, the public API
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "contact_set.hpp"
+#include "grainlab/dem_engine.hpp"
+
+namespace grainlab {
+
+struct DemEngine::Impl {
+  SimState& s;
+  EngineOptions opt;
+  EngineStats stats;
+  std::vector<ContactModel*> models;
+  std::vector<std::size_t> history_base;
+  std::vector<std::string> history_names;  // column names, for carrying over between stages
+  std::size_t history_columns = 0;
+
+  detail::Candidates pp_cand, pw_cand;  // Verlet list: particle pairs, particle-wall pairs
+  detail::ContactSet pp, pw;            // touching pairs of the last force pass
+  // pairs in which a particle is j, as a CSR of candidate indices (ascending: fixed order)
+  std::vector<std::uint32_t> pj_start, pj_list, pj_owner;
+  std::vector<double> x0, y0, z0;  // positions at the last build
+  bool need_build = true;
+  std::int64_t builds_since_sort = 0;
+  double max_disp = 0;  // largest particle displacement since the last build
+  double rmax = 0, rmin = 0;
+  double worst_overlap = 0;
+
+  // ---- per-step work arrays of the force pass (see force_pass.cpp) ----
+  // The pass works on fixed chunks of kChunk particles: everything a chunk computes is
+  // serial inside it and chunks do not share outputs, so the result is the same for any
+  // thread count; a chunk's contacts (~100) stay in L1 between the detection, the models
+  // and the packing of loads.
+  static constexpr std::size_t kChunk = 64;
+  static constexpr int kPart = 12;  // per-particle record for the pair loop
+  static constexpr int kLoad = 6;   // per-pair record of the load on j
+  std::vector<double> xr;           // x, y, z, r per particle (the detection test)
+  std::vector<double> pk;           // kPart doubles per particle
+  std::vector<std::uint32_t> touch_pp, touch_pw;  // touching candidates, per chunk range
+  std::vector<std::uint32_t> count_pp, count_pw;  // per chunk, then its first contact
+  std::vector<std::uint32_t> src_pp, src_pw;      // per contact: 1 + its last-step place
+  std::vector<double> loads;        // kLoad per contact, after a zero record at 0
+  std::vector<double> chunk_worst;  // largest overlap fraction per chunk
+
+  Impl(SimState& st, EngineOptions o) : s(st), opt(o) {}
+
+  // neighbour_list.cpp
+  void build();
+  void carry_history(const std::vector<std::uint32_t>* order);
+  void reserve_pair_storage();
+
+  // force_pass.cpp
+  void forces();
+  void bind_batches();
+
+  // dem_engine.cpp
+  void half_kick();
+  void drift();
+  std::size_t declare_models(std::vector<ContactModel*> m);
+};
+
+}  // namespace grainlab

@@ -1,0 +1,318 @@
+// The force pass of one step, in fixed chunks of particles (see engine_impl.hpp):
+//   detect   every Verlet candidate is tested (squared distance against (r_i + r_j)^2);
+//            the touching ones are listed, per chunk
+//   (serial) a prefix sum gives each chunk its first place in the step's compact contact set
+//   contact  per chunk: the touching pairs' geometry and carried history are written into
+//            the contact set, the contact models run on the chunk's slice (one call per
+//            model per chunk), and each pair's load is added to its particle i (which the
+//            chunk owns) and packed into a record for its particle j
+//   gather   per chunk: its particles add the records of the pairs they are j in, then
+//            their wall contacts
+// Loops run flat over pairs (no short per-particle loops: their exits mispredict). Each
+// particle's force is summed in the same order whatever the thread count: gravity, pairs
+// as i, pairs as j, walls.
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include "engine_impl.hpp"
+#include "grainlab/errors.hpp"
+
+namespace grainlab {
+
+namespace {
+
+// Packs what the pair loops read of each particle: xr (x, y, z, r) for detection, and a
+// record of kPart doubles (x, y, z, r, v, m, w) so a partner costs 1-2 cache lines.
+void pack_particles(const Particles& P, double* __restrict xr, double* __restrict pk, int kPart) {
+  const std::size_t n = P.size();
+#pragma omp for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    double* q = pk + a * kPart;
+    q[0] = P.x[a]; q[1] = P.y[a]; q[2] = P.z[a]; q[3] = P.radius[a];
+    q[4] = P.vx[a]; q[5] = P.vy[a]; q[6] = P.vz[a]; q[7] = P.mass[a];
+    q[8] = P.wx[a]; q[9] = P.wy[a]; q[10] = P.wz[a]; q[11] = 0;
+    double* r = xr + 4 * a;
+    r[0] = P.x[a]; r[1] = P.y[a]; r[2] = P.z[a]; r[3] = P.radius[a];
+  }
+}
+
+// Lists candidates [k0, k1) that touch into T (from T[k0] on); returns how many. A pair
+// that separates loses its history (slot 0).
+std::uint32_t detect_pairs(std::uint32_t k0, std::uint32_t k1, const double* __restrict X,
+                           const std::uint32_t* __restrict CI, const std::uint32_t* __restrict CJ,
+                           std::uint32_t* __restrict slot, std::uint32_t* __restrict T) {
+  std::uint32_t w = k0;
+  for (std::uint32_t k = k0; k < k1; ++k) {
+    const double* A = X + 4 * std::size_t(CI[k]);
+    const double* B = X + 4 * std::size_t(CJ[k]);
+    const double ex = A[0] - B[0], ey = A[1] - B[1], ez = A[2] - B[2], sum = A[3] + B[3];
+    const bool t = ex * ex + ey * ey + ez * ez < sum * sum;
+    T[w] = k;  // branch-free: written always, kept only if touching
+    w += t;
+    slot[k] = t ? slot[k] : 0;
+  }
+  return w - k0;
+}
+
+std::uint32_t detect_walls(std::uint32_t k0, std::uint32_t k1, const double* __restrict X,
+                           const std::uint32_t* __restrict CI, const std::uint32_t* __restrict CJ,
+                           const std::vector<Wall>& W, std::uint32_t* __restrict slot,
+                           std::uint32_t* __restrict T) {
+  std::uint32_t w = k0;
+  for (std::uint32_t k = k0; k < k1; ++k) {
+    const double* A = X + 4 * std::size_t(CI[k]);
+    const Wall& wl = W[CJ[k]];
+    const double d = wl.n[0] * A[0] + wl.n[1] * A[1] + wl.n[2] * A[2] - wl.offset;
+    const bool t = A[3] - d > 0;
+    T[w] = k;
+    w += t;
+    slot[k] = t ? slot[k] : 0;
+  }
+  return w - k0;
+}
+
+}  // namespace
+
+void DemEngine::Impl::bind_batches() {
+  pp.view(s.pp, 0, pp.n);
+  pw.view(s.pw, 0, pw.n);
+  for (ContactBatch* b : {&s.pp, &s.pw}) {
+    b->dt = s.dt;
+    b->n_materials = s.materials.size() ? s.materials.size() : 1;
+    b->particles = &s.particles;
+  }
+  s.pp.wall = false;
+  s.pw.wall = true;
+}
+
+void DemEngine::Impl::forces() {
+  Particles& P = s.particles;
+  const std::size_t n = P.size();
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  reserve_pair_storage();  // no-op unless particles or models changed since the build
+  const std::size_t ncol = history_columns;
+  const auto& W = s.walls.list;
+  const double gx = s.gravity[0], gy = s.gravity[1], gz = s.gravity[2];
+  const std::uint32_t* pst = pp_cand.start.data();
+  const std::uint32_t* wst = pw_cand.start.data();
+
+  std::exception_ptr error;
+  std::size_t error_chunk = chunks;
+
+#pragma omp parallel
+  {
+    pack_particles(P, xr.data(), pk.data(), kPart);
+
+    // ---- detect --------------------------------------------------------------------
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+      count_pp[c + 1] = detect_pairs(pst[a0], pst[a1], xr.data(), pp_cand.i.data(),
+                                     pp_cand.j.data(), pp_cand.slot.data(), touch_pp.data());
+      count_pw[c + 1] = detect_walls(wst[a0], wst[a1], xr.data(), pw_cand.i.data(),
+                                     pw_cand.j.data(), W, pw_cand.slot.data(), touch_pw.data());
+    }
+
+#pragma omp single
+    {
+      // chunk c's contacts start at count[c] in the compact set
+      count_pp[0] = count_pw[0] = 0;
+      for (std::size_t c = 0; c < chunks; ++c) {
+        count_pp[c + 1] += count_pp[c];
+        count_pw[c + 1] += count_pw[c];
+      }
+      pp.n = count_pp[chunks];
+      pw.n = count_pw[chunks];
+      pp.swap_history();  // last step's springs, by last step's order
+      pw.swap_history();
+      bind_batches();
+    }
+
+    // ---- contact: geometry, history, models, loads -----------------------------------
+    ContactBatch slice_pp = s.pp, slice_pw = s.pw;  // per-thread views, reused
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+      const std::uint32_t q0 = count_pp[c], q1 = count_pp[c + 1];
+      const std::uint32_t w0 = count_pw[c], w1 = count_pw[c + 1];
+      double worst = 0;
+      {  // particle pairs
+        const double* __restrict K = pk.data();
+        const std::uint32_t* __restrict CI = pp_cand.i.data();
+        const std::uint32_t* __restrict CJ = pp_cand.j.data();
+        const std::uint16_t* __restrict PT = pp_cand.pair_type.data();
+        std::uint32_t* __restrict slot = pp_cand.slot.data();
+        const std::uint32_t* __restrict T = touch_pp.data() + pst[a0] - q0;  // by q
+        std::uint32_t* __restrict SRC = src_pp.data();
+        std::uint32_t *__restrict I = pp.i, *__restrict JJ = pp.j;
+        std::uint16_t* __restrict TY = pp.pair_type;
+        double *__restrict OV = pp.overlap, *__restrict NX = pp.nx, *__restrict NY = pp.ny,
+               *__restrict NZ = pp.nz, *__restrict RE = pp.reff, *__restrict ME = pp.meff,
+               *__restrict VX = pp.vx, *__restrict VY = pp.vy, *__restrict VZ = pp.vz,
+               *__restrict WX = pp.wrx, *__restrict WY = pp.wry, *__restrict WZ = pp.wrz;
+        for (std::uint32_t q = q0; q < q1; ++q) {
+          const std::uint32_t k = T[q], a = CI[k], b = CJ[k];
+          const double* A = K + std::size_t(a) * kPart;
+          const double* B = K + std::size_t(b) * kPart;
+          const double ex = A[0] - B[0], ey = A[1] - B[1], ez = A[2] - B[2];
+          const double ra = A[3], rb = B[3], sum = ra + rb;
+          const double r = std::sqrt(ex * ex + ey * ey + ez * ez), inv = 1.0 / r;
+          const double nx = ex * inv, ny = ey * inv, nz = ez * inv;
+          const double ov = sum - r;
+          worst = std::max(worst, ov / std::min(ra, rb));
+          I[q] = a; JJ[q] = b; TY[q] = PT[k];
+          OV[q] = ov;
+          NX[q] = nx; NY[q] = ny; NZ[q] = nz;
+          RE[q] = ra * rb / sum;
+          ME[q] = A[7] * B[7] / (A[7] + B[7]);
+          // v_c = v_a - v_b - (R_a w_a + R_b w_b) x n
+          const double cx = ra * A[8] + rb * B[8];
+          const double cy = ra * A[9] + rb * B[9];
+          const double cz = ra * A[10] + rb * B[10];
+          VX[q] = A[4] - B[4] - (cy * nz - cz * ny);
+          VY[q] = A[5] - B[5] - (cz * nx - cx * nz);
+          VZ[q] = A[6] - B[6] - (cx * ny - cy * nx);
+          WX[q] = A[8] - B[8];
+          WY[q] = A[9] - B[9];
+          WZ[q] = A[10] - B[10];
+          SRC[q] = slot[k];  // where its history was (0: a new contact)
+          slot[k] = q + 1;
+        }
+      }
+      {  // particle-wall pairs
+        const std::uint32_t* __restrict CI = pw_cand.i.data();
+        const std::uint32_t* __restrict CJ = pw_cand.j.data();
+        const std::uint16_t* __restrict PT = pw_cand.pair_type.data();
+        std::uint32_t* __restrict slot = pw_cand.slot.data();
+        const std::uint32_t* __restrict T = touch_pw.data() + wst[a0] - w0;
+        std::uint32_t* __restrict SRC = src_pw.data();
+        for (std::uint32_t q = w0; q < w1; ++q) {
+          const std::uint32_t k = T[q], a = CI[k];
+          const Wall& w = W[CJ[k]];
+          const double nx = w.n[0], ny = w.n[1], nz = w.n[2];
+          const double ra = P.radius[a];
+          const double d = nx * P.x[a] + ny * P.y[a] + nz * P.z[a] - w.offset;
+          const double ov = ra - d;
+          worst = std::max(worst, ov / ra);
+          pw.i[q] = a; pw.j[q] = CJ[k]; pw.pair_type[q] = PT[k];
+          pw.overlap[q] = ov;
+          pw.nx[q] = nx; pw.ny[q] = ny; pw.nz[q] = nz;
+          pw.reff[q] = ra;
+          pw.meff[q] = P.mass[a];
+          const double cx = ra * P.wx[a], cy = ra * P.wy[a], cz = ra * P.wz[a];
+          pw.vx[q] = P.vx[a] - w.speed * nx - (cy * nz - cz * ny);
+          pw.vy[q] = P.vy[a] - w.speed * ny - (cz * nx - cx * nz);
+          pw.vz[q] = P.vz[a] - w.speed * nz - (cx * ny - cy * nx);
+          pw.wrx[q] = P.wx[a]; pw.wry[q] = P.wy[a]; pw.wrz[q] = P.wz[a];
+          SRC[q] = slot[k];
+          slot[k] = q + 1;
+        }
+      }
+      chunk_worst[c] = worst;
+      // carried history (index -1 of the last step's columns holds zero: a new contact)
+      for (std::size_t h = 0; h < ncol; ++h) {
+        double* __restrict to = pp.hist[h];
+        const double* __restrict from = pp.hist_prev[h] - 1;
+        for (std::uint32_t q = q0; q < q1; ++q) to[q] = from[src_pp[q]];
+        double* __restrict wto = pw.hist[h];
+        const double* __restrict wfrom = pw.hist_prev[h] - 1;
+        for (std::uint32_t q = w0; q < w1; ++q) wto[q] = wfrom[src_pw[q]];
+      }
+      for (double* v : {pp.fn, pp.ftx, pp.fty, pp.ftz, pp.mx, pp.my, pp.mz, pp.kn})
+        std::fill(v + q0, v + q1, 0.0);
+      for (double* v : {pw.fn, pw.ftx, pw.fty, pw.ftz, pw.mx, pw.my, pw.mz, pw.kn})
+        std::fill(v + w0, v + w1, 0.0);
+
+      // the models, on this chunk's slices (an exception cannot leave the parallel region)
+      try {
+        pp.view(slice_pp, q0, q1);
+        pw.view(slice_pw, w0, w1);
+        for (std::size_t m = 0; m < models.size(); ++m) {
+          if (q1 > q0) models[m]->compute(slice_pp, history_base[m]);
+          if (w1 > w0) models[m]->compute(slice_pw, history_base[m]);
+        }
+      } catch (...) {
+#pragma omp critical(grainlab_force_pass_error)
+        if (c < error_chunk) { error_chunk = c; error = std::current_exception(); }
+      }
+
+      // loads: gravity, then each pair's load on its i (this chunk's particles, in pair
+      // order); the load on j goes into the pair's record (record 0 is "no contact")
+      {
+        double *__restrict FX = P.fx.data(), *__restrict FY = P.fy.data(),
+               *__restrict FZ = P.fz.data(), *__restrict TX = P.tx.data(),
+               *__restrict TY = P.ty.data(), *__restrict TZ = P.tz.data();
+        for (std::size_t a = a0; a < a1; ++a) {
+          const double m = P.mass[a];
+          FX[a] = m * gx; FY[a] = m * gy; FZ[a] = m * gz;
+          TX[a] = TY[a] = TZ[a] = 0;
+        }
+        const double* __restrict R = pk.data();
+        double* __restrict L = loads.data();
+        for (std::uint32_t q = q0; q < q1; ++q) {
+          const double nx = pp.nx[q], ny = pp.ny[q], nz = pp.nz[q], fn = pp.fn[q];
+          const double ftx = pp.ftx[q], fty = pp.fty[q], ftz = pp.ftz[q];
+          // torque on i: -R_i n x ft + m; on j (force -ft at x_j + R_j n): -R_j n x ft - m
+          const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+          const std::uint32_t a = pp.i[q];
+          const double ri = R[std::size_t(a) * kPart + 3];
+          const double rj = R[std::size_t(pp.j[q]) * kPart + 3];
+          FX[a] += fn * nx + ftx; FY[a] += fn * ny + fty; FZ[a] += fn * nz + ftz;
+          TX[a] += -ri * cx + pp.mx[q]; TY[a] += -ri * cy + pp.my[q]; TZ[a] += -ri * cz + pp.mz[q];
+          double* o = L + std::size_t(q + 1) * kLoad;
+          o[0] = fn * nx + ftx; o[1] = fn * ny + fty; o[2] = fn * nz + ftz;
+          o[3] = -rj * cx - pp.mx[q]; o[4] = -rj * cy - pp.my[q]; o[5] = -rj * cz - pp.mz[q];
+        }
+      }
+    }
+
+    // ---- gather: pairs as j, then walls --------------------------------------------
+    {
+      const double* __restrict L = loads.data();
+      const std::uint32_t* __restrict slot = pp_cand.slot.data();
+      const std::uint32_t* __restrict PJ = pj_list.data();
+      const std::uint32_t* __restrict PO = pj_owner.data();
+      double *__restrict FX = P.fx.data(), *__restrict FY = P.fy.data(),
+             *__restrict FZ = P.fz.data(), *__restrict TX = P.tx.data(),
+             *__restrict TY = P.ty.data(), *__restrict TZ = P.tz.data();
+#pragma omp for schedule(static)
+      for (std::size_t c = 0; c < chunks; ++c) {
+        const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+        for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
+          const std::uint32_t a = PO[e];
+          const double* o = L + std::size_t(slot[PJ[e]]) * kLoad;  // 0: zero record
+          FX[a] -= o[0]; FY[a] -= o[1]; FZ[a] -= o[2];
+          TX[a] += o[3]; TY[a] += o[4]; TZ[a] += o[5];
+        }
+        for (std::uint32_t q = count_pw[c]; q < count_pw[c + 1]; ++q) {
+          const std::uint32_t a = pw.i[q];
+          const double ra = P.radius[a];
+          const double nx = pw.nx[q], ny = pw.ny[q], nz = pw.nz[q];
+          const double ftx = pw.ftx[q], fty = pw.fty[q], ftz = pw.ftz[q];
+          FX[a] += pw.fn[q] * nx + ftx; FY[a] += pw.fn[q] * ny + fty; FZ[a] += pw.fn[q] * nz + ftz;
+          TX[a] += -ra * (ny * ftz - nz * fty) + pw.mx[q];
+          TY[a] += -ra * (nz * ftx - nx * ftz) + pw.my[q];
+          TZ[a] += -ra * (nx * fty - ny * ftx) + pw.mz[q];
+        }
+      }
+    }
+  }
+  if (error) std::rethrow_exception(error);
+
+  worst_overlap = 0;
+  for (std::size_t c = 0; c < chunks; ++c) worst_overlap = std::max(worst_overlap, chunk_worst[c]);
+  stats.contacts = pp.n;
+  stats.wall_contacts = pw.n;
+  // Wall loads: a serial sum in pair order (few thousand contacts; deterministic).
+  for (auto& w : s.walls.list) { w.force = {0, 0, 0}; w.contacts = 0; }
+  for (std::size_t q = 0; q < pw.n; ++q) {
+    Wall& w = s.walls.list[pw.j[q]];
+    w.force[0] -= pw.fn[q] * pw.nx[q] + pw.ftx[q];
+    w.force[1] -= pw.fn[q] * pw.ny[q] + pw.fty[q];
+    w.force[2] -= pw.fn[q] * pw.nz[q] + pw.ftz[q];
+    ++w.contacts;
+  }
+}
+
+}  // namespace grainlab

@@ -1,0 +1,232 @@
+// Neighbour list: linked cells over the particles' bounding box, an optional spatial sort,
+// Verlet candidates (a half list by global id, cut-off r_i + r_j + skin), particle-wall
+// candidates, and the carry-over of contact history onto the new list.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "engine_impl.hpp"
+#include "grainlab/errors.hpp"
+
+namespace grainlab {
+
+using detail::kNoParticle;
+
+void DemEngine::Impl::build() {
+  Particles& P = s.particles;
+  const std::size_t n = P.size();
+  rmax = 0; rmin = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < n; ++a) {
+    rmax = std::max(rmax, P.radius[a]);
+    rmin = std::min(rmin, P.radius[a]);
+    if (P.id[a] < 0 || P.id[a] >= (std::int64_t(1) << 32))
+      throw InputError("particle id " + std::to_string(P.id[a]) + " outside [0, 2^32)");
+  }
+  if (opt.skin <= 0) opt.skin = n ? 0.2 * rmin : 1e-4;  // 0.1 x smallest diameter
+  s.skin = opt.skin;
+
+  if (n == 0) {
+    pp_cand = {}; pw_cand = {};
+    pp.n = pw.n = 0;
+    pj_start.assign(1, 0); pj_list.clear(); pj_owner.clear();
+    reserve_pair_storage();
+    need_build = false;
+    return;
+  }
+
+  // Linked cells over the particles' bounding box.
+  double lo[3] = {P.x[0], P.y[0], P.z[0]}, hi[3] = {P.x[0], P.y[0], P.z[0]};
+  for (std::size_t a = 0; a < n; ++a) {
+    const double p[3] = {P.x[a], P.y[a], P.z[a]};
+    for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], p[d]); hi[d] = std::max(hi[d], p[d]); }
+  }
+  double cell = 2 * rmax + opt.skin;
+  long dims[3];
+  for (;;) {
+    long total = 1;
+    for (int d = 0; d < 3; ++d) {
+      dims[d] = std::max(1L, static_cast<long>((hi[d] - lo[d]) / cell) + 1);
+      total *= dims[d];
+    }
+    if (total <= 8 * static_cast<long>(n) + 64) break;
+    cell *= 1.5;  // sparse scene (a few particles far apart): coarser cells
+  }
+  const long ncell = dims[0] * dims[1] * dims[2];
+  auto cell_of = [&](std::size_t a) {
+    long c[3];
+    const double p[3] = {P.x[a], P.y[a], P.z[a]};
+    for (int d = 0; d < 3; ++d)
+      c[d] = std::clamp(static_cast<long>((p[d] - lo[d]) / cell), 0L, dims[d] - 1);
+    return (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+  };
+  std::vector<long> pc(n);
+  for (std::size_t a = 0; a < n; ++a) pc[a] = cell_of(a);
+
+  // Spatial sort: particles in cell order, for cache locality of the pair loops.
+  std::vector<std::uint32_t> order;
+  if (opt.sort_every > 0 && (builds_since_sort >= opt.sort_every || stats.rebuilds == 0)) {
+    order.resize(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return pc[a] < pc[b]; });
+    P.permute(order);
+    std::vector<long> pc2(n);
+    for (std::size_t k = 0; k < n; ++k) pc2[k] = pc[order[k]];
+    pc.swap(pc2);
+    builds_since_sort = 0;
+    ++stats.sorts;
+  }
+  ++builds_since_sort;
+
+  std::vector<std::uint32_t> cstart(ncell + 1, 0), clist(n);
+  for (std::size_t a = 0; a < n; ++a) ++cstart[pc[a] + 1];
+  for (long c = 0; c < ncell; ++c) cstart[c + 1] += cstart[c];
+  {
+    std::vector<std::uint32_t> fill(cstart.begin(), cstart.end() - 1);
+    for (std::size_t a = 0; a < n; ++a) clist[fill[pc[a]]++] = static_cast<std::uint32_t>(a);
+  }
+
+  // Candidate pairs: two passes (count, fill) so the order is independent of threads.
+  const double skin = opt.skin;
+  auto for_neighbours = [&](std::size_t a, auto&& fn) {
+    const long c = pc[a];
+    const long cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
+    for (long dz = -1; dz <= 1; ++dz) {
+      const long z = cz + dz;
+      if (z < 0 || z >= dims[2]) continue;
+      for (long dy = -1; dy <= 1; ++dy) {
+        const long y = cy + dy;
+        if (y < 0 || y >= dims[1]) continue;
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long x = cx + dx;
+          if (x < 0 || x >= dims[0]) continue;
+          const long cc = (z * dims[1] + y) * dims[0] + x;
+          for (std::uint32_t q = cstart[cc]; q < cstart[cc + 1]; ++q) {
+            const std::uint32_t b = clist[q];
+            if (P.id[b] <= P.id[a]) continue;  // half list by global id
+            const double ex = P.x[a] - P.x[b], ey = P.y[a] - P.y[b], ez = P.z[a] - P.z[b];
+            const double cut = P.radius[a] + P.radius[b] + skin;
+            if (ex * ex + ey * ey + ez * ez < cut * cut) fn(b);
+          }
+        }
+      }
+    }
+  };
+  auto& C = pp_cand;
+  C.start.assign(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t a = 0; a < n; ++a) {
+    std::uint32_t c = 0;
+    for_neighbours(a, [&](std::uint32_t) { ++c; });
+    C.start[a + 1] = c;
+  }
+  for (std::size_t a = 0; a < n; ++a) C.start[a + 1] += C.start[a];
+  const std::size_t npairs = C.start[n];
+  C.i.resize(npairs);
+  C.j.resize(npairs);
+  C.pair_type.resize(npairs);
+  const std::size_t nmat = s.materials.size() ? s.materials.size() : 1;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t a = 0; a < n; ++a) {
+    std::size_t k = C.start[a];
+    for_neighbours(a, [&](std::uint32_t b) { C.j[k++] = b; });
+    // within one particle, partners by index: locality and a fixed order
+    std::sort(C.j.begin() + C.start[a], C.j.begin() + C.start[a + 1]);
+    for (std::size_t q = C.start[a]; q < C.start[a + 1]; ++q) C.i[q] = std::uint32_t(a);
+    for (std::size_t q = C.start[a]; q < C.start[a + 1]; ++q)
+      C.pair_type[q] = static_cast<std::uint16_t>(P.material[a] * nmat + P.material[C.j[q]]);
+  }
+  C.slot.assign(npairs, 0);
+  // CSR of pairs by their j particle (pair indices ascending: fixed gather order).
+  pj_start.assign(n + 1, 0);
+  for (std::size_t k = 0; k < npairs; ++k) ++pj_start[C.j[k] + 1];
+  for (std::size_t a = 0; a < n; ++a) pj_start[a + 1] += pj_start[a];
+  pj_list.resize(npairs);
+  pj_owner.resize(npairs);
+  for (std::size_t a = 0; a < n; ++a)
+    std::fill(pj_owner.begin() + pj_start[a], pj_owner.begin() + pj_start[a + 1], std::uint32_t(a));
+  {
+    std::vector<std::uint32_t> fill(pj_start.begin(), pj_start.end() - 1);
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::uint32_t k = C.start[a]; k < C.start[a + 1]; ++k)
+        pj_list[fill[C.j[k]]++] = k;
+  }
+
+  // Particle-wall candidates, grouped by particle, walls ascending.
+  const auto& W = s.walls.list;
+  auto& D = pw_cand;
+  D.start.assign(n + 1, 0);
+  D.i.clear(); D.j.clear(); D.pair_type.clear();
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t wi = 0; wi < W.size(); ++wi) {
+      const auto& w = W[wi];
+      const double d = w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset;
+      if (d < P.radius[a] + skin) {
+        D.i.push_back(static_cast<std::uint32_t>(a));
+        D.j.push_back(static_cast<std::uint32_t>(wi));
+        D.pair_type.push_back(static_cast<std::uint16_t>(P.material[a] * nmat + w.material));
+      }
+    }
+    D.start[a + 1] = static_cast<std::uint32_t>(D.j.size());
+  }
+  D.slot.assign(D.j.size(), 0);
+
+  carry_history(order.empty() ? nullptr : &order);
+  reserve_pair_storage();
+  x0 = P.x; y0 = P.y; z0 = P.z;
+  for (auto& w : s.walls.list) w.displacement_since_build = 0;
+  max_disp = 0;
+  need_build = false;
+  ++stats.rebuilds;
+  stats.pairs = npairs;
+}
+
+// The last force pass's contacts (with the particle indices before this build's sort)
+// find their candidates in the new list: slot[k] points at their history, and their
+// indices are rewritten to the new order (so a second build before the next force pass
+// carries them again). A contact without a candidate (impossible while the rebuild
+// criterion holds) loses its history.
+void DemEngine::Impl::carry_history(const std::vector<std::uint32_t>* order) {
+  std::vector<std::uint32_t> inv;
+  if (order) {
+    inv.resize(order->size());
+    for (std::size_t k = 0; k < order->size(); ++k) inv[(*order)[k]] = static_cast<std::uint32_t>(k);
+  }
+  const std::size_t n = s.particles.size();
+  auto renumber = [&](std::uint32_t a) { return a < inv.size() ? inv[a] : a; };
+  auto carry = [&](detail::ContactSet& set, detail::Candidates& cand, bool wall) {
+    const long m = static_cast<long>(set.n);
+#pragma omp parallel for schedule(static)
+    for (long q = 0; q < m; ++q) {
+      if (set.i[q] == kNoParticle || set.i[q] >= n) { set.i[q] = kNoParticle; continue; }
+      const std::uint32_t a = renumber(set.i[q]);
+      const std::uint32_t b = wall ? set.j[q] : renumber(set.j[q]);
+      const long k = cand.find(a, b);
+      if (k < 0) { set.i[q] = kNoParticle; continue; }
+      cand.slot[k] = static_cast<std::uint32_t>(q + 1);
+      set.i[q] = a;
+      set.j[q] = b;
+    }
+  };
+  carry(pp, pp_cand, false);
+  carry(pw, pw_cand, true);
+}
+
+void DemEngine::Impl::reserve_pair_storage() {
+  const std::size_t n = s.particles.size();
+  pp.reserve(pp_cand.size(), history_columns);
+  pw.reserve(pw_cand.size(), history_columns);
+  touch_pp.resize(pp_cand.size());
+  touch_pw.resize(pw_cand.size());
+  src_pp.resize(pp.capacity());
+  src_pw.resize(pw.capacity());
+  loads.resize((pp.capacity() + 1) * kLoad, 0.0);  // record 0 stays zero: "no contact"
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  count_pp.resize(chunks + 1);
+  count_pw.resize(chunks + 1);
+  chunk_worst.resize(chunks);
+  xr.resize(4 * n);
+  pk.resize(kPart * n);
+}
+
+}  // namespace grainlab
