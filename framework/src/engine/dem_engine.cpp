@@ -34,13 +34,17 @@ void DemEngine::Impl::half_kick() {
   }
 }
 
-void DemEngine::Impl::drift() {
+// The first half kick and the drift in one pass over the particles.
+void DemEngine::Impl::kick_and_drift() {
   Particles& P = s.particles;
   const std::size_t n = P.size();
-  const double dt = s.dt;
+  const double dt = s.dt, h = 0.5 * s.dt;
   double worst = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
   for (std::size_t a = 0; a < n; ++a) {
+    const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
+    P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
+    P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
     P.x[a] += dt * P.vx[a]; P.y[a] += dt * P.vy[a]; P.z[a] += dt * P.vz[a];
     const double ex = P.x[a] - x0[a], ey = P.y[a] - y0[a], ez = P.z[a] - z0[a];
     worst = std::max(worst, ex * ex + ey * ey + ez * ez);
@@ -89,8 +93,7 @@ void DemEngine::set_contact_models(std::vector<ContactModel*> models) {
 const std::vector<ContactModel*>& DemEngine::contact_models() const { return impl_->models; }
 
 void DemEngine::initial_integrate() {
-  impl_->half_kick();
-  impl_->drift();
+  impl_->kick_and_drift();
   impl_->s.time += impl_->s.dt;
   ++impl_->s.step;
   ++impl_->s.stage_step;
@@ -145,32 +148,40 @@ void DemEngine::check_health() const {
       << ") m, step " << m.s.step << ", t = " << m.s.time << " s";
     return o.str();
   };
-  // Parallel scans; the lowest offending index is reported, whatever the thread count.
-  const std::size_t n = P.size(), none = std::numeric_limits<std::size_t>::max();
-  std::size_t bad = none;
-#pragma omp parallel for schedule(static) reduction(min : bad)
-  for (std::size_t a = 0; a < n; ++a)
-    if (!std::isfinite(P.x[a] + P.y[a] + P.z[a] + P.vx[a] + P.vy[a] + P.vz[a] + P.fx[a] +
-                       P.fy[a] + P.fz[a] + P.wx[a] + P.wy[a] + P.wz[a]))
-      bad = std::min(bad, a);
-  if (bad != none)
-    throw RunError("numerical blow-up: non-finite state for " + where(bad) +
-                   "; the time step is probably above critical");
-  // Escape (checked before overlaps: an escaped particle also overlaps its wall hugely).
+  // One parallel scan flags trouble (non-finite state, or beyond a wall by more than the
+  // margin); only then a serial scan finds the lowest offending particle, so the message
+  // is the same whatever the thread count.
+  const std::size_t n = P.size();
   const double margin = m.opt.escape_margin > 0 ? m.opt.escape_margin : 4 * m.rmax;
   const auto& W = m.s.walls.list;
   const std::size_t nw = W.size();
-  std::size_t out = none;  // particle * nw + wall
-#pragma omp parallel for schedule(static) reduction(min : out)
-  for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t k = 0; k < nw; ++k) {
-      const auto& w = W[k];
-      if (w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset < -margin)
-        out = std::min(out, a * nw + k);
-    }
-  if (out != none)
-    throw RunError("particle left the domain through wall '" + W[out % nw].name + "': " +
-                   where(out / nw) + "; the contact stiffness or time step cannot hold it");
+  auto non_finite = [&](std::size_t a) {
+    return !std::isfinite(P.x[a] + P.y[a] + P.z[a] + P.vx[a] + P.vy[a] + P.vz[a] + P.fx[a] +
+                          P.fy[a] + P.fz[a] + P.wx[a] + P.wy[a] + P.wz[a]);
+  };
+  auto outside = [&](std::size_t a, std::size_t k) {
+    const auto& w = W[k];
+    return w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset < -margin;
+  };
+  int trouble = 0;
+#pragma omp parallel for schedule(static) reduction(| : trouble)
+  for (std::size_t a = 0; a < n; ++a) {
+    int t = non_finite(a);
+    for (std::size_t k = 0; k < nw; ++k) t |= outside(a, k);
+    trouble |= t;
+  }
+  if (trouble) {
+    for (std::size_t a = 0; a < n; ++a)
+      if (non_finite(a))
+        throw RunError("numerical blow-up: non-finite state for " + where(a) +
+                       "; the time step is probably above critical");
+    // escape (checked before overlaps: an escaped particle also overlaps its wall hugely)
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t k = 0; k < nw; ++k)
+        if (outside(a, k))
+          throw RunError("particle left the domain through wall '" + W[k].name + "': " +
+                         where(a) + "; the contact stiffness or time step cannot hold it");
+  }
   if (m.worst_overlap > m.opt.max_overlap_fraction) {
     // name the worst pair
     double worst = 0; std::size_t who = 0;

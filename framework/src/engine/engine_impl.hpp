@@ -61,7 +61,7 @@ struct DemEngine::Impl {
 
   // dem_engine.cpp
   void half_kick();
-  void drift();
+  void kick_and_drift();
   std::size_t declare_models(std::vector<ContactModel*> m);
 };
 

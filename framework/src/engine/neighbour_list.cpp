@@ -6,6 +6,8 @@
 #include <limits>
 #include <numeric>
 
+#include <omp.h>
+
 #include "engine_impl.hpp"
 #include "grainlab/errors.hpp"
 
@@ -112,29 +114,46 @@ void DemEngine::Impl::build() {
       }
     }
   };
+  // One search pass: each thread appends the partners of its (contiguous, static) block
+  // of particles to its own buffer; then the rows are placed in particle order. Rows are
+  // sorted, so the list does not depend on the thread count.
   auto& C = pp_cand;
   C.start.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t a = 0; a < n; ++a) {
-    std::uint32_t c = 0;
-    for_neighbours(a, [&](std::uint32_t) { ++c; });
-    C.start[a + 1] = c;
-  }
-  for (std::size_t a = 0; a < n; ++a) C.start[a + 1] += C.start[a];
-  const std::size_t npairs = C.start[n];
-  C.i.resize(npairs);
-  C.j.resize(npairs);
-  C.pair_type.resize(npairs);
   const std::size_t nmat = s.materials.size() ? s.materials.size() : 1;
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t a = 0; a < n; ++a) {
-    std::size_t k = C.start[a];
-    for_neighbours(a, [&](std::uint32_t b) { C.j[k++] = b; });
-    // within one particle, partners by index: locality and a fixed order
-    std::sort(C.j.begin() + C.start[a], C.j.begin() + C.start[a + 1]);
-    for (std::size_t q = C.start[a]; q < C.start[a + 1]; ++q) C.i[q] = std::uint32_t(a);
-    for (std::size_t q = C.start[a]; q < C.start[a + 1]; ++q)
-      C.pair_type[q] = static_cast<std::uint16_t>(P.material[a] * nmat + P.material[C.j[q]]);
+  std::vector<std::vector<std::uint32_t>> found(omp_get_max_threads());
+  std::size_t npairs = 0;
+#pragma omp parallel
+  {
+    auto& buf = found[omp_get_thread_num()];
+    buf.clear();
+    std::size_t first = n, last = 0;
+#pragma omp for schedule(static)
+    for (std::size_t a = 0; a < n; ++a) {
+      first = std::min(first, a);
+      last = a + 1;
+      const std::size_t before = buf.size();
+      for_neighbours(a, [&](std::uint32_t b) { buf.push_back(b); });
+      C.start[a + 1] = static_cast<std::uint32_t>(buf.size() - before);
+    }
+#pragma omp single
+    {
+      for (std::size_t a = 0; a < n; ++a) C.start[a + 1] += C.start[a];
+      npairs = C.start[n];
+      C.i.resize(npairs);
+      C.j.resize(npairs);
+      C.pair_type.resize(npairs);
+    }
+    if (first < last) {
+      std::copy(buf.begin(), buf.end(), C.j.begin() + C.start[first]);
+      for (std::size_t a = first; a < last; ++a) {
+        // within one particle, partners by index: locality and a fixed order
+        std::sort(C.j.begin() + C.start[a], C.j.begin() + C.start[a + 1]);
+        for (std::size_t q = C.start[a]; q < C.start[a + 1]; ++q) {
+          C.i[q] = static_cast<std::uint32_t>(a);
+          C.pair_type[q] = static_cast<std::uint16_t>(P.material[a] * nmat + P.material[C.j[q]]);
+        }
+      }
+    }
   }
   C.slot.assign(npairs, 0);
   // CSR of pairs by their j particle (pair indices ascending: fixed gather order).
