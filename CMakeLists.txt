@@ -8,6 +8,10 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# No errno from math functions and no floating-point traps: nothing reads either, and
+# with them GCC can neither vectorise a loop containing std::sqrt nor compute both sides of
+# a select (the contact kernels). Neither changes IEEE rounding: results stay bitwise.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 find_program(GRAINLAB_CCACHE ccache)
 if(GRAINLAB_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${GRAINLAB_CCACHE})

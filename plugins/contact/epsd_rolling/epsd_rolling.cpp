@@ -53,38 +53,38 @@ void EpsdRolling::materials_changed(const Materials& m, const Walls&) {
     }
 }
 
-void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
-  if (b.n == 0) return;
-  if (b.n_materials != n_mat_)
-    throw RunError("contact/epsd_rolling: batch has " + std::to_string(b.n_materials) +
-                   " materials, the model's tables " + std::to_string(n_mat_));
-  if (!b.particles) throw RunError("contact/epsd_rolling: the batch carries no particles");
-  const EpsdPair* tab = pairs_.data();
-  double* hx = b.history[base].data();
-  double* hy = b.history[base + 1].data();
-  double* hz = b.history[base + 2].data();
-  const std::uint32_t *I = b.i.data(), *J = b.j.data();
-  const std::uint16_t* pt = b.pair_type.data();
-  const double *nx = b.nx.data(), *ny = b.ny.data(), *nz = b.nz.data();
-  const double *ov = b.overlap.data(), *reff = b.reff.data();
-  const double *wx = b.wrx.data(), *wy = b.wry.data(), *wz = b.wrz.data();
-  const double *fn = b.fn.data(), *kn = b.kn.data();
-  double *mx = b.mx.data(), *my = b.my.data(), *mz = b.mz.data();
-  const double* mass = b.particles->mass.data();
-  const double* rad = b.particles->radius.data();
+namespace {
+
+// The kernel with selects instead of branches, so the compiler vectorises it (`omp simd`);
+// each lane does the scalar formulas' operations, so results do not depend on the width.
+// Returns whether some pair had no normal stiffness (those pairs are left untouched).
+template <bool Wall>
+bool epsd_kernel(ContactBatch& b, std::size_t base, const EpsdPair* __restrict tab) {
+  double* __restrict hx = b.history[base].data();
+  double* __restrict hy = b.history[base + 1].data();
+  double* __restrict hz = b.history[base + 2].data();
+  const std::uint32_t *__restrict I = b.i.data(), *__restrict J = b.j.data();
+  const std::uint16_t* __restrict pt = b.pair_type.data();
+  const double *__restrict nx = b.nx.data(), *__restrict ny = b.ny.data(),
+               *__restrict nz = b.nz.data();
+  const double* __restrict reff = b.reff.data();
+  const double *__restrict wx = b.wrx.data(), *__restrict wy = b.wry.data(),
+               *__restrict wz = b.wrz.data();
+  const double *__restrict fn = b.fn.data(), *__restrict kn = b.kn.data();
+  double *__restrict mx = b.mx.data(), *__restrict my = b.my.data(), *__restrict mz = b.mz.data();
+  const double* __restrict mass = b.particles->mass.data();
+  const double* __restrict rad = b.particles->radius.data();
   const double dt = b.dt;
-  const bool wall = b.wall;
   // every pair of the batch touches; the engine may call this on slices from several
   // threads at once, so the loop is serial and writes only the batch
   const std::size_t n = b.n;
-  long bad = -1;  // a touching pair without a normal stiffness (config error)
+  int bad = 0;
 
+#pragma omp simd reduction(| : bad)
   for (std::size_t k = 0; k < n; ++k) {
     const double knk = kn[k];
-    if (!(knk > 0)) {
-      bad = static_cast<long>(k);
-      continue;
-    }
+    const bool ok = knk > 0;  // else a configuration error, reported by the caller
+    bad |= !ok;
     const EpsdPair& p = tab[pt[k]];
     const double ex = nx[k], ey = ny[k], ez = nz[k];
     const double R = reff[k];
@@ -96,31 +96,45 @@ void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
     double Mx = hx[k] + kr * dt * rx, My = hy[k] + kr * dt * ry, Mz = hz[k] + kr * dt * rz;
     const double Mmag = std::sqrt(Mx * Mx + My * My + Mz * Mz);
     const double Mmax = p.mu_r * R * std::fabs(fn[k]);
-    if (Mmag > Mmax) {  // full mobilisation: on the cap, no dashpot (f = 0)
-      const double f = Mmax / Mmag;
-      Mx *= f; My *= f; Mz *= f;
-      hx[k] = Mx; hy[k] = My; hz[k] = Mz;
-    } else {
-      hx[k] = Mx; hy[k] = My; hz[k] = Mz;
-      // C_r = 2 eta_r sqrt(I_r k_r), I_r from 1/I_r = sum 1/(1.4 m R^2)
-      const std::uint32_t i = I[k];
-      const double ai = 1.4 * mass[i] * rad[i] * rad[i];
-      double Ir = ai;
-      if (!wall) {
-        const std::uint32_t j = J[k];
-        const double aj = 1.4 * mass[j] * rad[j] * rad[j];
-        Ir = ai * aj / (ai + aj);
-      }
-      const double cr = 2.0 * p.eta_r * std::sqrt(Ir * kr);
-      Mx += cr * rx; My += cr * ry; Mz += cr * rz;
+    const bool cap = Mmag > Mmax;  // full mobilisation: on the cap, no dashpot (f = 0)
+    const double f = Mmax / (cap ? Mmag : 1.0);  // unconditional: vectorises
+    Mx = cap ? Mx * f : Mx; My = cap ? My * f : My; Mz = cap ? Mz * f : Mz;
+    hx[k] = ok ? Mx : hx[k]; hy[k] = ok ? My : hy[k]; hz[k] = ok ? Mz : hz[k];
+    // below the cap: C_r = 2 eta_r sqrt(I_r k_r), I_r from 1/I_r = sum 1/(1.4 m R^2)
+    const std::uint32_t i = I[k];
+    const double ai = 1.4 * mass[i] * rad[i] * rad[i];
+    double Ir = ai;
+    if constexpr (!Wall) {
+      const std::uint32_t j = J[k];
+      const double aj = 1.4 * mass[j] * rad[j] * rad[j];
+      Ir = ai * aj / (ai + aj);
     }
-    mx[k] -= Mx; my[k] -= My; mz[k] -= Mz;
+    const double cr = 2.0 * p.eta_r * std::sqrt(Ir * (kr > 0 ? kr : 0.0));
+    Mx = cap ? Mx : Mx + cr * rx; My = cap ? My : My + cr * ry; Mz = cap ? Mz : Mz + cr * rz;
+    mx[k] = ok ? mx[k] - Mx : mx[k]; my[k] = ok ? my[k] - My : my[k];
+    mz[k] = ok ? mz[k] - Mz : mz[k];
   }
-  if (bad >= 0)
-    throw RunError(std::string("contact/epsd_rolling: touching ") +
-                   (wall ? "particle-wall" : "particle-particle") + " contact of particle id " +
-                   std::to_string(b.particles->id[I[bad]]) + " has normal stiffness kn = 0: the rolling model needs a normal contact "
-                   "model (e.g. contact/hertz_mindlin) before it in the stage's components");
+  return bad != 0;
+}
+
+}  // namespace
+
+void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
+  if (b.n == 0) return;
+  if (b.n_materials != n_mat_)
+    throw RunError("contact/epsd_rolling: batch has " + std::to_string(b.n_materials) +
+                   " materials, the model's tables " + std::to_string(n_mat_));
+  if (!b.particles) throw RunError("contact/epsd_rolling: the batch carries no particles");
+  const bool bad = b.wall ? epsd_kernel<true>(b, base, pairs_.data())
+                          : epsd_kernel<false>(b, base, pairs_.data());
+  if (!bad) return;
+  std::size_t k = 0;
+  while (k < b.n && b.kn[k] > 0) ++k;
+  throw RunError(std::string("contact/epsd_rolling: touching ") +
+                 (b.wall ? "particle-wall" : "particle-particle") + " contact of particle id " +
+                 std::to_string(b.particles->id[b.i[k]]) +
+                 " has normal stiffness kn = 0: the rolling model needs a normal contact "
+                 "model (e.g. contact/hertz_mindlin) before it in the stage's components");
 }
 
 }  // namespace grainlab::contact

@@ -57,28 +57,32 @@ void HertzMindlin::materials_changed(const Materials& m, const Walls&) {
   }
 }
 
-void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
-  if (b.n == 0) return;
-  if (b.n_materials != n_mat_)
-    throw RunError("contact/hertz_mindlin: batch has " + std::to_string(b.n_materials) +
-                   " materials, the model's tables " + std::to_string(n_mat_) +
-                   " (materials_changed was not called after the materials changed)");
-  const HertzPair* tab = pairs_.data();
-  double* hx = b.history[base].data();
-  double* hy = b.history[base + 1].data();
-  double* hz = b.history[base + 2].data();
-  const std::uint16_t* pt = b.pair_type.data();
-  const double *nx = b.nx.data(), *ny = b.ny.data(), *nz = b.nz.data();
-  const double *ov = b.overlap.data(), *reff = b.reff.data(), *meff = b.meff.data();
-  const double *vx = b.vx.data(), *vy = b.vy.data(), *vz = b.vz.data();
-  double *fn = b.fn.data(), *ftx = b.ftx.data(), *fty = b.fty.data(), *ftz = b.ftz.data();
-  double* kno = b.kn.data();
+namespace {
+
+// The kernel, one instance per combination of the loop-invariant options, written with
+// selects instead of branches so the compiler vectorises it (`omp simd`); every lane does
+// the same operations as the scalar formulas, so results do not depend on the vector width.
+template <bool Limit, bool Rescale, bool CapTotal>
+void hertz_kernel(ContactBatch& b, std::size_t base, const HertzPair* __restrict tab) {
+  double* __restrict hx = b.history[base].data();
+  double* __restrict hy = b.history[base + 1].data();
+  double* __restrict hz = b.history[base + 2].data();
+  const std::uint16_t* __restrict pt = b.pair_type.data();
+  const double *__restrict nx = b.nx.data(), *__restrict ny = b.ny.data(),
+               *__restrict nz = b.nz.data();
+  const double *__restrict ov = b.overlap.data(), *__restrict reff = b.reff.data(),
+               *__restrict meff = b.meff.data();
+  const double *__restrict vx = b.vx.data(), *__restrict vy = b.vy.data(),
+               *__restrict vz = b.vz.data();
+  double *__restrict fn = b.fn.data(), *__restrict ftx = b.ftx.data(),
+         *__restrict fty = b.fty.data(), *__restrict ftz = b.ftz.data();
+  double* __restrict kno = b.kn.data();
   const double dt = b.dt;
-  const bool limit = limit_force, rescale = rescale_history, cap_total = coulomb_on_total;
   // every pair of the batch touches; the engine may call this on slices from several
   // threads at once, so the loop is serial and writes only the batch
   const std::size_t n = b.n;
 
+#pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
     const double d = ov[k];
     const HertzPair& p = tab[pt[k]];
@@ -90,22 +94,20 @@ void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
 
     const double vn = vx[k] * ex + vy[k] * ey + vz[k] * ez;
     double Fn = knk * d - gn * vn;
-    if (limit && Fn < 0) Fn = 0;
+    if constexpr (Limit) Fn = Fn < 0 ? 0.0 : Fn;
     fn[k] += Fn;
     kno[k] = knk;
 
     const double vtx = vx[k] - vn * ex, vty = vy[k] - vn * ey, vtz = vz[k] - vn * ez;
     double sx = hx[k], sy = hy[k], sz = hz[k];
-    if (rescale) {
+    if constexpr (Rescale) {
       // rotate the old spring into the current tangent plane keeping its length, then add
       const double s2 = sx * sx + sy * sy + sz * sz;
       const double r = sx * ex + sy * ey + sz * ez;
       sx -= r * ex; sy -= r * ey; sz -= r * ez;
       const double p2 = sx * sx + sy * sy + sz * sz;
-      if (p2 > 0) {
-        const double f = std::sqrt(s2 / p2);
-        sx *= f; sy *= f; sz *= f;
-      }
+      const double f = p2 > 0 ? std::sqrt(s2 / (p2 > 0 ? p2 : 1.0)) : 1.0;  // no 0/0
+      sx *= f; sy *= f; sz *= f;
       sx += vtx * dt; sy += vty * dt; sz += vtz * dt;
     } else {
       // LIGGGHTS: add the increment, then remove the normal component
@@ -115,36 +117,58 @@ void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
     }
     double Ftx = -ktk * sx, Fty = -ktk * sy, Ftz = -ktk * sz;
     const double Ffric = p.mu_s * std::fabs(Fn);
-    if (cap_total) {
+    if constexpr (CapTotal) {
       // Coulomb on spring + dashpot: above mu |F_n| the force sits on the limit along the
       // trial direction, and the spring is truncated to carry it alone (as LIGGGHTS does
       // for the spring force), so |F_t| <= mu_s |F_n| always
       Ftx -= gt * vtx; Fty -= gt * vty; Ftz -= gt * vtz;
       const double F = std::sqrt(Ftx * Ftx + Fty * Fty + Ftz * Ftz);
-      if (F > Ffric) {
-        const double ratio = Ffric / F;
-        Ftx *= ratio; Fty *= ratio; Ftz *= ratio;
-        sx = -Ftx / ktk; sy = -Fty / ktk; sz = -Ftz / ktk;
-      }
-      hx[k] = sx; hy[k] = sy; hz[k] = sz;
-      ftx[k] += Ftx; fty[k] += Fty; ftz[k] += Ftz;
-      continue;
-    }
-    const double smag = std::sqrt(sx * sx + sy * sy + sz * sz);
-    const double Fel = ktk * smag;
-    if (Fel > Ffric) {  // sliding: on the Coulomb limit, spring truncated, no damping
-      if (smag != 0) {
-        const double ratio = Ffric / Fel;
-        Ftx *= ratio; Fty *= ratio; Ftz *= ratio;
-        sx = -Ftx / ktk; sy = -Fty / ktk; sz = -Ftz / ktk;
-      } else {
-        Ftx = Fty = Ftz = 0;
-      }
+      // divisions are done for every lane (unconditional code vectorises), used if sliding
+      const bool slide = F > Ffric;
+      const double ratio = Ffric / (slide ? F : 1.0);
+      Ftx = slide ? Ftx * ratio : Ftx; Fty = slide ? Fty * ratio : Fty;
+      Ftz = slide ? Ftz * ratio : Ftz;
+      const double tx = -Ftx / ktk, ty = -Fty / ktk, tz = -Ftz / ktk;
+      sx = slide ? tx : sx; sy = slide ? ty : sy; sz = slide ? tz : sz;
     } else {
-      Ftx -= gt * vtx; Fty -= gt * vty; Ftz -= gt * vtz;
+      // sliding (the spring force above the limit, so |s| > 0): on the Coulomb limit,
+      // spring truncated, no damping; sticking: spring + dashpot
+      const double smag = std::sqrt(sx * sx + sy * sy + sz * sz);
+      const double Fel = ktk * smag;
+      // divisions are done for every lane (unconditional code vectorises), used if sliding
+      const bool slide = Fel > Ffric;
+      const double ratio = Ffric / (slide ? Fel : 1.0);
+      const double sFx = Ftx * ratio, sFy = Fty * ratio, sFz = Ftz * ratio;
+      const double tx = -sFx / ktk, ty = -sFy / ktk, tz = -sFz / ktk;
+      sx = slide ? tx : sx; sy = slide ? ty : sy; sz = slide ? tz : sz;
+      Ftx = slide ? sFx : Ftx - gt * vtx;
+      Fty = slide ? sFy : Fty - gt * vty;
+      Ftz = slide ? sFz : Ftz - gt * vtz;
     }
     hx[k] = sx; hy[k] = sy; hz[k] = sz;
     ftx[k] += Ftx; fty[k] += Fty; ftz[k] += Ftz;
+  }
+}
+
+}  // namespace
+
+void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
+  if (b.n == 0) return;
+  if (b.n_materials != n_mat_)
+    throw RunError("contact/hertz_mindlin: batch has " + std::to_string(b.n_materials) +
+                   " materials, the model's tables " + std::to_string(n_mat_) +
+                   " (materials_changed was not called after the materials changed)");
+  const HertzPair* tab = pairs_.data();
+  const int variant = (limit_force ? 4 : 0) + (rescale_history ? 2 : 0) + (coulomb_on_total ? 1 : 0);
+  switch (variant) {
+    case 0: hertz_kernel<false, false, false>(b, base, tab); break;
+    case 1: hertz_kernel<false, false, true>(b, base, tab); break;
+    case 2: hertz_kernel<false, true, false>(b, base, tab); break;
+    case 3: hertz_kernel<false, true, true>(b, base, tab); break;
+    case 4: hertz_kernel<true, false, false>(b, base, tab); break;
+    case 5: hertz_kernel<true, false, true>(b, base, tab); break;
+    case 6: hertz_kernel<true, true, false>(b, base, tab); break;
+    default: hertz_kernel<true, true, true>(b, base, tab); break;
   }
 }
 
