@@ -163,13 +163,16 @@ void DemEngine::check_health() const {
     const auto& w = W[k];
     return w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset < -margin;
   };
+  // Escape is tested on the wall candidates only: a particle within the margin of a wall
+  // at the last rebuild is one (r + skin), and none moves skin/2 before the next.
   int trouble = 0;
 #pragma omp parallel for schedule(static) reduction(| : trouble)
-  for (std::size_t a = 0; a < n; ++a) {
-    int t = non_finite(a);
-    for (std::size_t k = 0; k < nw; ++k) t |= outside(a, k);
-    trouble |= t;
-  }
+  for (std::size_t a = 0; a < n; ++a) trouble |= non_finite(a);
+  const auto& wc = m.pw_cand;
+  if (wc.start.size() == n + 1)
+    for (std::size_t k = 0; k < wc.size(); ++k) trouble |= outside(wc.i[k], wc.j[k]);
+  else
+    trouble = 1;  // no list for these particles: the full scan below decides
   if (trouble) {
     for (std::size_t a = 0; a < n; ++a)
       if (non_finite(a))

@@ -38,7 +38,7 @@ void pack_particles(const Particles& P, double* __restrict xr, double* __restric
 }
 
 // Lists candidates [k0, k1) that touch into T (from T[k0] on); returns how many. A pair
-// that separates loses its history (slot 0).
+// that separates loses its history (slot 0). No branch depends on the test.
 std::uint32_t detect_pairs(std::uint32_t k0, std::uint32_t k1, const double* __restrict X,
                            const std::uint32_t* __restrict CI, const std::uint32_t* __restrict CJ,
                            std::uint32_t* __restrict slot, std::uint32_t* __restrict T) {
@@ -50,7 +50,7 @@ std::uint32_t detect_pairs(std::uint32_t k0, std::uint32_t k1, const double* __r
     const bool t = ex * ex + ey * ey + ez * ez < sum * sum;
     T[w] = k;  // branch-free: written always, kept only if touching
     w += t;
-    slot[k] = t ? slot[k] : 0;
+    slot[k] &= 0u - std::uint32_t(t);  // a pair that separates loses its history
   }
   return w - k0;
 }
@@ -67,9 +67,33 @@ std::uint32_t detect_walls(std::uint32_t k0, std::uint32_t k1, const double* __r
     const bool t = A[3] - d > 0;
     T[w] = k;
     w += t;
-    slot[k] = t ? slot[k] : 0;
+    slot[k] &= 0u - std::uint32_t(t);
   }
   return w - k0;
+}
+
+// History of contacts [q0, q1) from their places in the last step (src: 1 + place, 0 for a
+// new contact, whose index -1 reads the zero ahead of each column). Three columns at a
+// time, so each contact's source index is read once per three.
+void carry(detail::ContactSet& set, const std::uint32_t* __restrict src, std::uint32_t q0,
+           std::uint32_t q1) {
+  const std::size_t ncol = set.columns();
+  std::size_t h = 0;
+  for (; h + 3 <= ncol; h += 3) {
+    double *__restrict t0 = set.hist[h], *__restrict t1 = set.hist[h + 1],
+           *__restrict t2 = set.hist[h + 2];
+    const double *__restrict f0 = set.hist_prev[h] - 1, *__restrict f1 = set.hist_prev[h + 1] - 1,
+                 *__restrict f2 = set.hist_prev[h + 2] - 1;
+    for (std::uint32_t q = q0; q < q1; ++q) {
+      const std::uint32_t s = src[q];
+      t0[q] = f0[s]; t1[q] = f1[s]; t2[q] = f2[s];
+    }
+  }
+  for (; h < ncol; ++h) {
+    double* __restrict t = set.hist[h];
+    const double* __restrict f = set.hist_prev[h] - 1;
+    for (std::uint32_t q = q0; q < q1; ++q) t[q] = f[src[q]];
+  }
 }
 
 }  // namespace
@@ -151,6 +175,9 @@ void DemEngine::Impl::forces() {
                *__restrict NZ = pp.nz, *__restrict RE = pp.reff, *__restrict ME = pp.meff,
                *__restrict VX = pp.vx, *__restrict VY = pp.vy, *__restrict VZ = pp.vz,
                *__restrict WX = pp.wrx, *__restrict WY = pp.wry, *__restrict WZ = pp.wrz;
+        double *__restrict FN = pp.fn, *__restrict FTX = pp.ftx, *__restrict FTY = pp.fty,
+               *__restrict FTZ = pp.ftz, *__restrict MX = pp.mx, *__restrict MY = pp.my,
+               *__restrict MZ = pp.mz, *__restrict KN = pp.kn;
         for (std::uint32_t q = q0; q < q1; ++q) {
           const std::uint32_t k = T[q], a = CI[k], b = CJ[k];
           const double* A = K + std::size_t(a) * kPart;
@@ -176,6 +203,7 @@ void DemEngine::Impl::forces() {
           WX[q] = A[8] - B[8];
           WY[q] = A[9] - B[9];
           WZ[q] = A[10] - B[10];
+          FN[q] = FTX[q] = FTY[q] = FTZ[q] = MX[q] = MY[q] = MZ[q] = KN[q] = 0;  // outputs
           SRC[q] = slot[k];  // where its history was (0: a new contact)
           slot[k] = q + 1;
         }
@@ -205,24 +233,16 @@ void DemEngine::Impl::forces() {
           pw.vy[q] = P.vy[a] - w.speed * ny - (cz * nx - cx * nz);
           pw.vz[q] = P.vz[a] - w.speed * nz - (cx * ny - cy * nx);
           pw.wrx[q] = P.wx[a]; pw.wry[q] = P.wy[a]; pw.wrz[q] = P.wz[a];
+          pw.fn[q] = pw.ftx[q] = pw.fty[q] = pw.ftz[q] = 0;
+          pw.mx[q] = pw.my[q] = pw.mz[q] = pw.kn[q] = 0;
           SRC[q] = slot[k];
           slot[k] = q + 1;
         }
       }
       chunk_worst[c] = worst;
       // carried history (index -1 of the last step's columns holds zero: a new contact)
-      for (std::size_t h = 0; h < ncol; ++h) {
-        double* __restrict to = pp.hist[h];
-        const double* __restrict from = pp.hist_prev[h] - 1;
-        for (std::uint32_t q = q0; q < q1; ++q) to[q] = from[src_pp[q]];
-        double* __restrict wto = pw.hist[h];
-        const double* __restrict wfrom = pw.hist_prev[h] - 1;
-        for (std::uint32_t q = w0; q < w1; ++q) wto[q] = wfrom[src_pw[q]];
-      }
-      for (double* v : {pp.fn, pp.ftx, pp.fty, pp.ftz, pp.mx, pp.my, pp.mz, pp.kn})
-        std::fill(v + q0, v + q1, 0.0);
-      for (double* v : {pw.fn, pw.ftx, pw.fty, pw.ftz, pw.mx, pw.my, pw.mz, pw.kn})
-        std::fill(v + w0, v + w1, 0.0);
+      carry(pp, src_pp.data(), q0, q1);
+      carry(pw, src_pw.data(), w0, w1);
 
       // the models, on this chunk's slices (an exception cannot leave the parallel region)
       try {
