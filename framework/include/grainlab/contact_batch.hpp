@@ -11,7 +11,8 @@ namespace grainlab {
 
 struct Particles;
 
-// Every pair in a batch touches (overlap > 0): the framework tests the Verlet candidates
+// Every pair in a batch touches (overlap > 0; exactly 0 can occur when |x_i - x_j| rounds to
+// r_i + r_j, so a model must not divide by the overlap): the framework tests the candidates
 // and hands the models only the contacts, in a compact order (by particle i, then j).
 // During a step the engine calls each model on consecutive slices of the step's batch (a
 // few hundred pairs each, so they stay in cache), possibly from several threads at once:

@@ -39,6 +39,10 @@ void DemEngine::Impl::kick_and_drift() {
   Particles& P = s.particles;
   const std::size_t n = P.size();
   const double dt = s.dt, h = 0.5 * s.dt;
+  if (x0.size() != n) {  // particles added since the build: measure from here, rebuild
+    x0 = P.x; y0 = P.y; z0 = P.z;
+    need_build = true;
+  }
   double worst = 0;
 #pragma omp parallel for schedule(static) reduction(max : worst)
   for (std::size_t a = 0; a < n; ++a) {
@@ -108,7 +112,7 @@ void DemEngine::update_neighbours() {
 
 void DemEngine::compute_forces() {
   Impl& m = *impl_;
-  if (m.need_build) m.build();
+  if (m.need_build || m.pp_cand.start.size() != m.s.particles.size() + 1) m.build();
   m.forces();
 }
 

@@ -67,7 +67,7 @@ bool epsd_kernel(ContactBatch& b, std::size_t base, const EpsdPair* __restrict t
   const std::uint16_t* __restrict pt = b.pair_type.data();
   const double *__restrict nx = b.nx.data(), *__restrict ny = b.ny.data(),
                *__restrict nz = b.nz.data();
-  const double* __restrict reff = b.reff.data();
+  const double *__restrict reff = b.reff.data(), *__restrict ov = b.overlap.data();
   const double *__restrict wx = b.wrx.data(), *__restrict wy = b.wry.data(),
                *__restrict wz = b.wrz.data();
   const double *__restrict fn = b.fn.data(), *__restrict kn = b.kn.data();
@@ -83,8 +83,11 @@ bool epsd_kernel(ContactBatch& b, std::size_t base, const EpsdPair* __restrict t
 #pragma omp simd reduction(| : bad)
   for (std::size_t k = 0; k < n; ++k) {
     const double knk = kn[k];
-    const bool ok = knk > 0;  // else a configuration error, reported by the caller
-    bad |= !ok;
+    // kn = 0 at a positive overlap is a configuration error (no normal model before this
+    // one), reported by the caller; at overlap exactly 0 (a round-off case of detection)
+    // it is legitimate and the pair simply carries no rolling moment
+    const bool ok = knk > 0;
+    bad |= !ok && ov[k] > 0;
     const EpsdPair& p = tab[pt[k]];
     const double ex = nx[k], ey = ny[k], ez = nz[k];
     const double R = reff[k];
@@ -129,7 +132,7 @@ void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
                           : epsd_kernel<false>(b, base, pairs_.data());
   if (!bad) return;
   std::size_t k = 0;
-  while (k < b.n && b.kn[k] > 0) ++k;
+  while (k < b.n && (b.kn[k] > 0 || !(b.overlap[k] > 0))) ++k;
   throw RunError(std::string("contact/epsd_rolling: touching ") +
                  (b.wall ? "particle-wall" : "particle-particle") + " contact of particle id " +
                  std::to_string(b.particles->id[b.i[k]]) +
