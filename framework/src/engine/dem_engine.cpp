@@ -261,6 +261,15 @@ void DemEngine::load_history(const json& j) {
   std::unordered_map<std::int64_t, std::uint32_t> index;
   index.reserve(P.size());
   for (std::size_t a = 0; a < P.size(); ++a) index[P.id[a]] = static_cast<std::uint32_t>(a);
+  // saved columns by name (as declare_models carries them between stages); a column the
+  // stage's models declare but the checkpoint lacks starts at zero
+  std::vector<std::string> saved_names;
+  if (j.contains("columns")) saved_names = j.at("columns").get<std::vector<std::string>>();
+  else saved_names = m.history_names;  // a checkpoint without names: by position
+  std::vector<int> from(m.history_names.size(), -1);
+  for (std::size_t c = 0; c < from.size(); ++c)
+    for (std::size_t o = 0; o < saved_names.size(); ++o)
+      if (saved_names[o] == m.history_names[c]) from[c] = int(o);
   auto fill = [&](detail::ContactSet& set, const json& d, bool wall) {
     const auto keys = d.at("keys").get<std::vector<std::uint64_t>>();
     std::vector<std::vector<double>> cols;
@@ -275,7 +284,8 @@ void DemEngine::load_history(const json& j) {
       set.i[q] = ia->second;
       set.j[q] = wall ? static_cast<std::uint32_t>(low) : ib->second;
       for (std::size_t h = 0; h < set.hist.size(); ++h)
-        set.hist[h][q] = h < cols.size() ? cols[h].at(e) : 0.0;
+        set.hist[h][q] = from[h] >= 0 && std::size_t(from[h]) < cols.size()
+                             ? cols[from[h]].at(e) : 0.0;
       ++q;
     }
     set.n = q;
