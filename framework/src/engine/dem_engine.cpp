@@ -19,6 +19,17 @@ namespace {
 std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
 }
+
+// For each wanted history column, the index of the column of that name in `have` (-1:
+// none, it starts at zero). How springs carry between stages and out of a checkpoint.
+std::vector<int> columns_by_name(const std::vector<std::string>& wanted,
+                                 const std::vector<std::string>& have) {
+  std::vector<int> from(wanted.size(), -1);
+  for (std::size_t c = 0; c < wanted.size(); ++c)
+    for (std::size_t o = 0; o < have.size(); ++o)
+      if (have[o] == wanted[c]) from[c] = int(o);
+  return from;
+}
 }  // namespace
 
 // ---------------------------------------------------------------- integration
@@ -69,13 +80,9 @@ std::size_t DemEngine::Impl::declare_models(std::vector<ContactModel*> m) {
   }
   // Carry columns over by name (a stage that keeps the same models keeps its springs).
   if (names != history_names) {
-    std::vector<int> from(names.size(), -1);
-    for (std::size_t c = 0; c < names.size(); ++c)
-      for (std::size_t o = 0; o < history_names.size(); ++o)
-        if (history_names[o] == names[c]) from[c] = int(o);
-    auto remap = [&](detail::ContactSet& set) { set.remap_history(from); };
-    remap(pp);
-    remap(pw);
+    const std::vector<int> from = columns_by_name(names, history_names);
+    pp.remap_history(from);
+    pw.remap_history(from);
   }
   history_names = names;
   history_columns = names.size();
@@ -266,10 +273,7 @@ void DemEngine::load_history(const json& j) {
   std::vector<std::string> saved_names;
   if (j.contains("columns")) saved_names = j.at("columns").get<std::vector<std::string>>();
   else saved_names = m.history_names;  // a checkpoint without names: by position
-  std::vector<int> from(m.history_names.size(), -1);
-  for (std::size_t c = 0; c < from.size(); ++c)
-    for (std::size_t o = 0; o < saved_names.size(); ++o)
-      if (saved_names[o] == m.history_names[c]) from[c] = int(o);
+  const std::vector<int> from = columns_by_name(m.history_names, saved_names);
   auto fill = [&](detail::ContactSet& set, const json& d, bool wall) {
     const auto keys = d.at("keys").get<std::vector<std::uint64_t>>();
     std::vector<std::vector<double>> cols;
