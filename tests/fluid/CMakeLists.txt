@@ -7,3 +7,7 @@ grainlab_add_test(time_scale_tests SOURCES test_time_scales.cpp ../engine/engine
 grainlab_add_test(cell_flow_tests SOURCES test_cell_flow.cpp ../engine/engine_fixture.cpp
   LIBRARIES grainlab_mesh ${HDF5_C_LIBRARIES} TIMEOUT 600)
 target_include_directories(cell_flow_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+# The particle side the field solvers share (field_coupling.hpp): momentum balance between
+# the grains' drag and the fluid's cells, the gradient force, checkpoints, the cell guard.
+grainlab_add_test(field_coupling_tests SOURCES test_field_coupling.cpp ../engine/engine_fixture.cpp
+  LIBRARIES grainlab_fluid_field)

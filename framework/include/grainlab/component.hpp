@@ -133,6 +133,9 @@ class FluidSolver : public Component, public PorePressureSource {
   virtual void write_fields(const SimState&, Recorder&, const std::string& group) const {
     (void)group;
   }
+  // After every coupling: the solver's statistics of that coupling (iterations, residuals,
+  // steps, failures) as one row of the series `group` (fluid_<id>). Nothing by default.
+  virtual void record(const SimState&, Recorder&, const std::string& group) const { (void)group; }
 };
 
 // ---- servo ---------------------------------------------------------------------------

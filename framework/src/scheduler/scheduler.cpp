@@ -102,7 +102,9 @@ void schedule_from(const json& j, std::vector<Instance>& inst) {
 
 // A fluid couples: advances over the time since its last coupling, which must stay within
 // its limit (a CFL number the mesh's compression raised, say): past it, the run stops.
-void couple(Instance& c, FluidSolver& f, SimState& s) {
+// One coupling of fluid f: the interval checked against its limit, then advance, then its
+// solver's statistics of this coupling as one row of /series/fluid_<id> (docs/results.md).
+void couple(Instance& c, FluidSolver& f, SimState& s, Recorder& rec) {
   const double elapsed = s.time - c.coupled_at;
   const double limit = f.max_time_step(s);
   if (elapsed > limit * (1 + 1e-12)) {
@@ -114,6 +116,7 @@ void couple(Instance& c, FluidSolver& f, SimState& s) {
   }
   s.metrics.set_writer(c.id);
   f.advance(s, elapsed);
+  f.record(s, rec, "fluid_" + c.id);
   c.coupled_at = s.time;
   c.interval.mark(s);
 }
@@ -421,7 +424,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     } else {
       for (auto& [c, f] : fluids) {
         c->coupled_at = s.time;
-        couple(*c, *f, s);
+        couple(*c, *f, s, rec);
       }
       for (Instance* c : active)
         for (auto& i : c->phase_interval) i.mark(s);
@@ -469,8 +472,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     // The stage's step: the components in their phases.
     Stepper stepper(engine, s);
     for (auto& [c, f] : fluids)
-      stepper.add(Phase::pre_force, [c = c, f = f](SimState& st) {
-        if (c->every_step() || c->interval.due(st)) couple(*c, *f, st);
+      stepper.add(Phase::pre_force, [c = c, f = f, &rec](SimState& st) {
+        if (c->every_step() || c->interval.due(st)) couple(*c, *f, st, rec);
       });
     for (auto& [c, sv] : servos)
       stepper.add(Phase::end_of_step, [c = c, sv = sv](SimState& st) {

@@ -1,0 +1,202 @@
+// The plugin side the field solvers share (field_fluid.hpp).
+#include "grainlab/fluid/field_fluid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "grainlab/binary_arrays.hpp"
+#include "grainlab/drag/permeability.hpp"
+#include "grainlab/errors.hpp"
+#include "grainlab/fluid/time_scales.hpp"
+#include "grainlab/plugin.hpp"
+
+namespace grainlab::fluid {
+
+namespace {
+
+constexpr const char* kFaces[6] = {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"};
+
+json cells_json(const FluidCells& f) {
+  json j = {{"p", binary_array(f.p)}};
+  for (int d = 0; d < 3; ++d) {
+    j[std::string("u") + "xyz"[d]] = binary_array(f.u[d]);
+    j[std::string("g") + "xyz"[d]] = binary_array(f.gradp[d]);
+  }
+  std::vector<double> w;
+  for (const auto& a : f.wall_p) w.insert(w.end(), a.begin(), a.end());
+  j["wall_p"] = binary_array(w);
+  return j;
+}
+
+FluidCells cells_from(const json& j, const std::string& who) {
+  FluidCells f;
+  f.p = array_from_binary(j, "p", who);
+  for (int d = 0; d < 3; ++d) {
+    f.u[d] = array_from_binary(j, std::string("u") + "xyz"[d], who);
+    f.gradp[d] = array_from_binary(j, std::string("g") + "xyz"[d], who);
+  }
+  const auto w = array_from_binary(j, "wall_p", who);
+  if (w.size() != 6) throw InputError("checkpoint: " + who + "/wall_p needs 6 values");
+  for (int a = 0; a < 3; ++a) f.wall_p[a] = {w[2 * a], w[2 * a + 1]};
+  return f;
+}
+
+}  // namespace
+
+std::vector<ParamDecl> field_fluid_params() {
+  return {
+      P("rho_f", ParamType::Number, "kg/m^3", "fluid density at zero excess pressure (Table 1: water)")
+          .def(1000.0).min(0, true),
+      P("C_f", ParamType::Number, "s^2/m^2",
+        "fluid compressibility d rho_f / d p (Eq. 18; Table 1: 4.4e-7, sound at 1508 m/s)")
+          .def(4.4e-7).min(0, true),
+      P("mu_f", ParamType::Number, "Pa s", "fluid dynamic viscosity (Table 1: 1.5e-3)").def(1.5e-3).min(0, true),
+      P("u0", ParamType::Number, "Pa", "excess pore pressure of the fluid at its first coupling").def(0.0),
+      P("cells", ParamType::IntegerArray, "1",
+        "cells per axis [nx, ny, nz] of the mesh between the walls, which moves with them "
+        "(Eq. 19; the paper: 16^3). A cell must hold pore space: not much smaller than a grain")
+          .def(json::array({16, 16, 16})).size(3).min(1),
+      P("drained_face", ParamType::String, "",
+        "one face of the cell open to a reservoir at drained_pressure (a filter stone), or "
+        "\"none\": every face sealed (the undrained test)")
+          .def("none").choices({"none", "x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"}),
+      P("drained_pressure", ParamType::Number, "Pa", "the reservoir's excess pressure on the drained face").def(0.0),
+      P("pressure_gradient_force", ParamType::Bool, "",
+        "put -V grad p (Eq. 23) on the grains besides the drag").def(true),
+      P("lumped_margin", ParamType::Number, "1",
+        "warn when the pore pressure evens out more than this many times faster than the "
+        "loading strains the sample by 1 %: fluid/lumped_undrained would do (docs/time-scales.md)")
+          .def(kFieldMargin).min(1),
+  };
+}
+
+void FieldFluid::setup(Setup& s) {
+  ptr_ = s.pointer;
+  const Params& p = s.params;
+  rho_ = p.num("rho_f");
+  cf_ = p.num("C_f");
+  mu_ = p.num("mu_f");
+  u0_ = p.num("u0");
+  gradp_ = p.flag("pressure_gradient_force");
+  margin_ = p.num("lumped_margin");
+  const auto n = p.nums("cells");
+  n_ = {int(n[0]), int(n[1]), int(n[2])};
+  const std::string face = p.str("drained_face");
+  sealed_ = face == "none";
+  for (int f = 0; f < 6; ++f)
+    if (face == kFaces[f]) faces_[f / 2][f % 2] = FaceCondition{true, p.num("drained_pressure")};
+  drag_ = dynamic_cast<DragLaw*>(s.use ? s.use("drag") : nullptr);
+  if (!drag_)
+    throw InputError(ptr_ + "/uses/drag: " + plugin_name() + " needs a drag law component (e.g. "
+                     "\"uses\": {\"drag\": \"<id of a drag/gidaspow component>\"}): the drag and the "
+                     "permeability both come from it");
+  coupling_.emplace(n_, ptr_);
+  core_setup(p, faces_);
+}
+
+void FieldFluid::stage_begin(SimState& s) {
+  if (!s.walls.cell.present)
+    throw InputError(ptr_ + ": " + plugin_name() + " needs a closed cuboid cell (six walls) for its mesh");
+}
+
+void FieldFluid::advance(SimState& s, double dt) {
+  const SolidCells& solid = coupling_->gather(s, *drag_, rho_, mu_, initialised_ ? &cells_.u : nullptr);
+  const mesh::StructuredMesh& m = coupling_->mesh();
+  if (!initialised_) {
+    core_initialise(m, solid, u0_);
+    cells_.resize(m.cells());
+    std::fill(cells_.p.begin(), cells_.p.end(), u0_);
+    for (auto& a : cells_.wall_p) a = {u0_, u0_};
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side)
+        if (faces_[a][side].drained) cells_.wall_p[a][side] = faces_[a][side].p;
+    initialised_ = true;
+  } else if (dt > 0) {
+    core_advance(m, solid, dt, cells_);
+  }
+  ++couplings_;
+  publish(s, coupling_->apply(s, cells_, gradp_));
+}
+
+void FieldFluid::publish(SimState& s, const std::array<double, 3>& total) {
+  mean_p_ = coupling_->pore_mean_pressure(cells_);
+  porosity_ = coupling_->mean_fluid_fraction();
+  wall_p_.assign(s.walls.size(), 0.0);
+  for (std::size_t k = 0; k < s.walls.size(); ++k) wall_p_[k] = FieldCoupling::wall_pressure(s.walls, k, cells_);
+  s.metrics["u"] = mean_p_;
+  s.metrics["pore_pressure_spread"] = FieldCoupling::pressure_spread(cells_);
+  s.metrics["porosity"] = porosity_;
+  s.metrics["fluid_mass"] = core_fluid_mass();
+  s.metrics["fluid_force_x"] = total[0];
+  s.metrics["fluid_force_y"] = total[1];
+  s.metrics["fluid_force_z"] = total[2];
+}
+
+double FieldFluid::wall_pore_pressure(std::size_t k) const { return k < wall_p_.size() ? wall_p_[k] : 0.0; }
+
+double FieldFluid::volumetric_stiffness() const {
+  if (!sealed_ || !initialised_) return 0.0;
+  return (rho_ + cf_ * mean_p_) / (cf_ * porosity_);
+}
+
+void FieldFluid::write_fields(const SimState&, Recorder& r, const std::string& group) const {
+  if (coupling_ && coupling_->ready()) coupling_->write(r, group, cells_);
+}
+
+void FieldFluid::record(const SimState& s, Recorder& r, const std::string& group) const {
+  std::vector<std::pair<std::string, double>> row{{"step", double(s.step)}, {"time", s.time}};
+  for (auto& kv : core_stats()) row.push_back(std::move(kv));
+  row.emplace_back("u", mean_p_);
+  row.emplace_back("pore_pressure_spread", FieldCoupling::pressure_spread(cells_));
+  row.emplace_back("fluid_mass", core_fluid_mass());
+  r.row(group, row);
+}
+
+double FieldFluid::max_time_step(const SimState& s) const {
+  if (!initialised_) return std::numeric_limits<double>::infinity();
+  return std::min(core_time_limit(coupling_->mesh()), coupling_->drag_time_limit(s.particles));
+}
+
+std::vector<TimeScale> FieldFluid::time_scales(const SimState& s) const {
+  const double L = sample_length(s.walls);
+  const Particles& P = s.particles;
+  if (!(L > 0) || P.size() == 0) return {};
+  const double n = 1 - P.solid_volume() / s.walls.volume();
+  if (!(n > 0 && n < 1)) return {};
+  double h = 0;
+  for (int a = 0; a < 3; ++a) h = std::max(h, s.walls.length(a) / n_[a]);
+  PressureScene p{h, L, n, rho_ / cf_, rho_, mu_, drag::bed_permeability(*drag_, P, n, rho_, mu_),
+                  "low-Re limit of the uses/drag law"};
+  return pressure_time_scales(p);
+}
+
+std::vector<std::string> FieldFluid::assess(const std::vector<TimeScale>& all) const {
+  return assess_field(all, margin_, plugin_name(),
+                      "a mesh, a pressure solve and a drag law call over every piece of every grain "
+                      "each coupling replaced by one scalar");
+}
+
+json FieldFluid::save() const {
+  json j = {{"initialised", initialised_}, {"couplings", couplings_}, {"mean_p", mean_p_},
+            {"porosity", porosity_}, {"coupling", coupling_->save()}, {"core", core_save()}};
+  if (initialised_) j["cells"] = cells_json(cells_);
+  j["wall_p"] = binary_array(wall_p_);  // what the servos read until the next coupling
+  return j;
+}
+
+void FieldFluid::load(const json& j) {
+  initialised_ = j.value("initialised", false);
+  couplings_ = j.value("couplings", std::int64_t(0));
+  mean_p_ = j.value("mean_p", u0_);
+  porosity_ = j.value("porosity", 1.0);
+  coupling_->load(j.value("coupling", json::object()));
+  wall_p_ = j.contains("wall_p") ? array_from_binary(j, "wall_p", ptr_) : std::vector<double>{};
+  if (initialised_) {
+    cells_ = cells_from(j.at("cells"), ptr_);
+    core_load(j.at("core"));
+  }
+}
+
+}  // namespace grainlab::fluid
