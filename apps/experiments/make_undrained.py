@@ -14,6 +14,9 @@ servo/true_triaxial (total sigma_3 = p0, b) to 20 % axial strain.
   undrained_b000_p080.json                             Fig. 8 (triaxial, 80 kPa); Fig. 7 is b000_p160
   undrained_small_*.json                               the same set at the reduced scale
   default_undrained_small.json                         the quick-start run (b = 0.5, 160 kPa)
+  default_undrained_small_{piso,cvode}.json            the same with a field solver for the fluid
+  undrained_b050_p160_{piso,cvode}.json                the paper's scene with a field solver
+                                                       (16^3 cells, coupled every 5 steps)
 
     apps/experiments/make_undrained.py            write the files
     apps/experiments/make_undrained.py --check    exit 1 if a file differs from what it would write
@@ -102,7 +105,36 @@ def experiments():
     d["description"] = ("The quick-start undrained run (a few minutes on 2 cores): " +
                         d["description"])
     out["default_undrained_small.json"] = d
+    for solver in FIELD:
+        out[f"default_undrained_small_{solver}.json"] = with_field_solver(d, solver, [6, 6, 6])
+        out[f"undrained_b050_p160_{solver}.json"] = with_field_solver(
+            out["undrained_b050_p160.json"], solver, [16, 16, 16])
     return out
+
+
+FIELD = {
+    "piso": ("fluid/piso_compressible", "the compressible PISO of Eqs. 16-18 (docs/fluid-piso.md)"),
+    "cvode": ("fluid/cvode_compressible", "the Darcy-limit pore-pressure diffusion under CVODE "
+                                          "(docs/fluid-darcy.md)"),
+}
+
+
+def with_field_solver(doc, solver, cells):
+    """The experiment with its lumped fluid swapped for a field solver on `cells` cells,
+    coupled every 5 DEM steps (the paper's interval), drag from drag/gidaspow (Eq. 22)."""
+    d = copy.deepcopy(doc)
+    plugin, what = FIELD[solver]
+    k = [c["id"] for c in d["components"]].index("pore")
+    d["components"][k] = {"id": "pore", "plugin": plugin, "every": {"steps": 5},
+                          "params": {"cells": cells}, "uses": {"drag": "drag"}}
+    d["components"].insert(k, {"id": "drag", "plugin": "drag/gidaspow"})
+    d["experiment"] += "_" + solver
+    d["description"] = d["description"].replace(
+        "fluid/lumped_undrained (water, K_f = 2.27 GPa, sealed cell, impermeable walls)",
+        f"{plugin} ({what}; water, K_f = 2.27 GPa, sealed cell, impermeable walls, "
+        f"{cells[0]}x{cells[1]}x{cells[2]} cells moving with the walls, coupled every 5 steps, "
+        f"drag/gidaspow)")
+    return d
 
 
 def text(doc):
