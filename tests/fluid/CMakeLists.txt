@@ -7,3 +7,7 @@ grainlab_add_test(time_scale_tests SOURCES test_time_scales.cpp ../engine/engine
 grainlab_add_test(cell_flow_tests SOURCES test_cell_flow.cpp ../engine/engine_fixture.cpp
   LIBRARIES grainlab_mesh ${HDF5_C_LIBRARIES} TIMEOUT 600)
 target_include_directories(cell_flow_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+# grainlab_piso_core (docs/fluid-piso.md): the PISO solver of Eqs. 16-18 on the moving mesh
+# against exact answers (acoustic speed, sealed compression, Darcy, Terzaghi), its guards,
+# save/load and the cost of a 16^3 step.
+grainlab_add_test(piso_core_tests SOURCES test_piso_core.cpp LIBRARIES grainlab_piso_core TIMEOUT 300)

@@ -54,7 +54,7 @@ struct PisoCore::Impl {
   std::array<std::vector<std::array<std::size_t, 4>>, 3> pair_at;
 
   // Workspace.
-  std::vector<double> rho, afv, m_old, aP, D;
+  std::vector<double> rho, afv, m_old, excess, aP, D;
   CellVector b0, hbya, grad;
   Vec rhs, x, tmp;
 
@@ -119,7 +119,7 @@ void PisoCore::Impl::build(const mesh::StructuredMesh& m) {
                               std::size_t(&M.coeffRef(h, l) - base), std::size_t(&M.coeffRef(h, h) - base)});
       }
   }
-  for (auto* v : {&rho, &afv, &m_old, &aP, &D}) v->assign(nc, 0.0);
+  for (auto* v : {&rho, &afv, &m_old, &excess, &aP, &D}) v->assign(nc, 0.0);
   for (int d = 0; d < 3; ++d) b0[d].assign(nc, 0.0), hbya[d].assign(nc, 0.0), grad[d].assign(nc, 0.0);
   rhs.resize(Eigen::Index(nc));
   x.resize(Eigen::Index(nc));
@@ -250,17 +250,23 @@ double PisoCore::max_time_step(const mesh::StructuredMesh& m) const {
 }
 
 void PisoCore::initialise(const mesh::StructuredMesh& m, const SolidCells& s, double p_initial) {
+  initialise(m, s, std::vector<double>(m.cells(), p_initial));
+}
+
+void PisoCore::initialise(const mesh::StructuredMesh& m, const SolidCells& s,
+                          const std::vector<double>& p_initial) {
   Impl& I = *d_;
   I.check_inputs(m, s);
-  if (!finite(p_initial))
-    throw RunError(I.err("the initial pressure " + num(p_initial) + " Pa is not finite"));
+  if (p_initial.size() != m.cells())
+    throw RunError(I.err("the initial pressure has " + std::to_string(p_initial.size()) +
+                         " values for a mesh of " + std::to_string(m.cells()) + " cells"));
   I.build(m);
-  I.p.assign(I.nc, p_initial);
+  I.p = p_initial;
   for (int d = 0; d < 3; ++d) I.u[d].assign(I.nc, 0.0);
   for (int a = 0; a < 3; ++a) I.phi[a].assign(m.faces(a), 0.0);
   I.check_state("at the start");
   I.mass = 0;
-  for (std::size_t c = 0; c < I.nc; ++c) I.mass += (I.o.rho0 + I.o.C_f * p_initial) * s.af[c] * m.volumes()[c];
+  for (std::size_t c = 0; c < I.nc; ++c) I.mass += (I.o.rho0 + I.o.C_f * I.p[c]) * s.af[c] * m.volumes()[c];
   I.ready = true;
   I.stats = PisoStats{};
   I.stats.fluid_mass = I.mass;
@@ -303,6 +309,9 @@ void PisoCore::advance(const mesh::StructuredMesh& m, const SolidCells& s, doubl
     I.rho[c] = o.rho0 + o.C_f * I.p[c];
     I.afv[c] = s.af[c] * V[c];
     I.m_old[c] = I.rho[c] * s.af_old[c] * V0[c];
+    // m_old - rho0 a_f V_new without the cancellation of rho0 against C_f p (~1e-7 of it):
+    // the pressure keeps its full precision.
+    I.excess[c] = o.rho0 * (s.af_old[c] * V0[c] - I.afv[c]) + o.C_f * I.p[c] * s.af_old[c] * V0[c];
   }
 
   // Momentum matrix (Eq. 17) and the pressure-free right-hand side b0.
@@ -385,7 +394,7 @@ void PisoCore::advance(const mesh::StructuredMesh& m, const SolidCells& s, doubl
     std::fill(Pv, Pv + I.P.nonZeros(), 0.0);
     for (std::size_t c = 0; c < N; ++c) {
       Pv[I.diag_at[c]] = o.C_f * I.afv[c] / dt;
-      I.rhs[Eigen::Index(c)] = (I.m_old[c] - o.rho0 * I.afv[c]) / dt;
+      I.rhs[Eigen::Index(c)] = I.excess[c] / dt;
     }
     // Each face's flux is phi = F - k (p_hi - p_lo) (towards +axis); F, k kept in phi / tmp.
     for (int a = 0; a < 3; ++a) {
@@ -469,7 +478,7 @@ void PisoCore::advance(const mesh::StructuredMesh& m, const SolidCells& s, doubl
     double imb = 0, mass = 0;
     for (std::size_t c = 0; c < N; ++c) {
       const double mn = I.rho[c] * I.afv[c];
-      imb += std::abs(mn - I.m_old[c] + dt * div[c]);
+      imb += std::abs(o.C_f * I.p[c] * I.afv[c] - I.excess[c] + dt * div[c]);
       mass += mn;
     }
     I.mass = mass;

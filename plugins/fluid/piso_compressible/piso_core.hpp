@@ -86,6 +86,8 @@ class PisoCore {
 
   // u = 0, p = p_initial everywhere (rho from Eq. 18); checks s against m.
   void initialise(const mesh::StructuredMesh& m, const SolidCells& s, double p_initial);
+  // The same with a pressure per cell (an initial pulse or profile).
+  void initialise(const mesh::StructuredMesh& m, const SolidCells& s, const std::vector<double>& p_initial);
   // One step over [t, t + dt]. m has already moved to the interval's end (its swept volumes
   // and old_volumes describe this interval; 0 swept at the first call); s.af_old is on the
   // old mesh, s.af on the new. Throws RunError (see the top of this file).
