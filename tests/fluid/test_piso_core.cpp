@@ -85,8 +85,8 @@ TEST(PisoCore, AcousticPulseTravelsAtTheSpeedOfSound) {
   // a wrong factor in the pressure equation (a_f, rho, D) changes c by that factor.
   EXPECT_NEAR(v1 / c, 1.0, 1e-4);
   // A uniform a_f scales every term of Eqs. 16-17 alike: the same speed to round-off
-  // (1e-9 allows for the solvers stopping at 1e-10 on differently rounded systems).
-  EXPECT_NEAR(v04 / v1, 1.0, 1e-9);
+  // (measured 5e-15; 1e-12 allows the solvers, stopping at 1e-10, one different iteration).
+  EXPECT_NEAR(v04 / v1, 1.0, 1e-12);
 }
 
 // ---- b. Sealed compression of a fixed skeleton --------------------------------------------
@@ -136,9 +136,14 @@ TEST(PisoCore, SealedCompressionGivesTheLumpedPressureAndConservesMass) {
   // rho is linear in p (Eq. 18): the pore-weighted mean pressure is the lumped answer
   // whatever the waves do; 1e-9 of it covers M's round-off over rho0 / (C_f p) ~ 400.
   EXPECT_NEAR(pv / vp, exact, 1e-9 * exact);
-  // The plain cell mean also carries the waves left after the held 40 us (3 acoustic
-  // transits, implicit Euler damps them): 2 % of the rise.
-  EXPECT_NEAR(pmean, exact, 0.02 * exact);
+  // The plain cell mean also carries the a_f weighting and the waves left after the held
+  // 40 us (3 acoustic transits, damped by implicit Euler), whose fundamental averages out:
+  // measured 4e-7 of the rise; 1e-5.
+  EXPECT_NEAR(pmean, exact, 1e-5 * exact);
+  // The walls sit at that mode's antinodes: stopping walls at 0.083 m/s sends rho c v =
+  // 1.3e5 Pa, of which ~400 Pa (7e-5 of the rise) is left after 40 steps; 2e-4.
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) EXPECT_NEAR(out.wall_p[a][side], exact, 2e-4 * exact) << a << side;
   EXPECT_GT(exact, 5e6);  // the test compresses: ~ K_f / n * 1e-3 = 5.7 MPa
 }
 
@@ -169,6 +174,23 @@ TEST(PisoCore, DarcyColumnGivesTheSuperficialVelocityAndALinearPressure) {
   EXPECT_LT(worst_q, 1e-4);
   EXPECT_LT(worst_p, 1e-4);
   EXPECT_EQ(out.wall_p[0][0], p_in);
+  EXPECT_EQ(out.wall_p[0][1], 0.0);
+  // The Gauss gradient with the held face pressures is exact for a linear p: the same 1e-4.
+  for (std::size_t c = 0; c < m.cells(); ++c) EXPECT_NEAR(out.gradp[0][c] / (-p_in / L), 1.0, 1e-4) << c;
+  // The convective Courant guard: the same column with a limit the Darcy flow exceeds.
+  PisoOptions slow = o;
+  slow.max_courant = 1e-9;
+  PisoCore guarded(slow);
+  guarded.initialise(m, s, 0.0);
+  guarded.advance(m, s, Td / 20, out);  // u = 0 at the start: only the acoustic limit
+  std::string msg;
+  try {
+    guarded.advance(m, s, Td / 20, out);
+  } catch (const RunError& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("convective Courant limit"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("raise max_courant"), std::string::npos) << msg;
 }
 
 // ---- d. Terzaghi consolidation (fixed skeleton) ----------------------------------------------
