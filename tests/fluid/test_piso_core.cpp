@@ -330,6 +330,10 @@ TEST(PisoCore, NonFiniteInputsAndStatesThrow) {
   stiff.initialise(m, s, p0);
   EXPECT_NE(error_of([&] { stiff.advance(m, s, 50 * 0.0025 * std::sqrt(4.4e-7), out); }).find("did not reach"),
             std::string::npos);
+  // The failed step left the state as it was.
+  EXPECT_EQ(stiff.pressure(), p0);
+  for (int d = 0; d < 3; ++d)
+    for (double v : stiff.velocity()[d]) EXPECT_EQ(v, 0.0);
 }
 
 // ---- f. save / load ----------------------------------------------------------------------------

@@ -70,6 +70,10 @@ struct PisoCore::Impl {
     return m.n(a) > 1 || o.faces[a][0].drained || o.faces[a][1].drained;
   }
   void check_state(const char* when) const;
+  void step(const mesh::StructuredMesh& m, const SolidCells& s, double dt, FluidCells& out);
+  std::vector<double> keep_p;  // the state before the step, restored if it fails
+  CellVector keep_u;
+  std::array<std::vector<double>, 3> keep_phi;
 };
 
 void PisoCore::Impl::build(const mesh::StructuredMesh& m) {
@@ -298,6 +302,23 @@ void PisoCore::advance(const mesh::StructuredMesh& m, const SolidCells& s, doubl
                            " s; couple more often (every: {steps: N} with N " + num(std::ceil(dt / L.convective)) +
                            " times smaller) or raise max_courant"));
   }
+  // A failed step leaves the state as it was (the caller may reload or stop).
+  I.keep_p = I.p;
+  I.keep_u = I.u;
+  I.keep_phi = I.phi;
+  try {
+    I.step(m, s, dt, out);
+  } catch (...) {
+    I.p.swap(I.keep_p);
+    I.u.swap(I.keep_u);
+    I.phi.swap(I.keep_phi);
+    throw;
+  }
+}
+
+void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, double dt, FluidCells& out) {
+  Impl& I = *this;
+  const PisoOptions& o = I.o;
   const std::size_t N = I.nc;
   const auto& V = m.volumes();
   const auto& V0 = m.old_volumes();
