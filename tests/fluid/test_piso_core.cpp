@@ -127,14 +127,18 @@ TEST(PisoCore, SealedCompressionGivesTheLumpedPressureAndConservesMass) {
     pv += out.p[c] * v, vp += v, pmean += out.p[c] / double(N);
   }
   const double exact = (M0 / (Vbox - Vsol) - o.rho0) / o.C_f;
-  std::printf("sealed compression: exact %.9g Pa, pore-weighted mean %.9g, cell mean %.9g, "
-              "mass drift %.3g, continuity error %.3g\n", exact, pv / vp, pmean, worst_mass,
-              core.stats().continuity_error);
+  double worst_wall = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int side = 0; side < 2; ++side) worst_wall = std::max(worst_wall, std::abs(out.wall_p[a][side] / exact - 1));
+  std::printf("sealed compression: exact %.9g Pa; relative errors: pore-weighted mean %.3g, cell mean %.3g, "
+              "walls %.3g; mass drift %.3g, continuity error %.3g\n", exact, pv / vp / exact - 1,
+              pmean / exact - 1, worst_wall, worst_mass, core.stats().continuity_error);
   // Mass conservation: the interior fluxes cancel, the sealed walls carry none, so the total
-  // is exact up to the pressure residual (1e-10 of C_f p a_f V / dt, ~1e-14 of M) and round-off.
+  // is exact up to the pressure residual (1e-10 of a right-hand side ~ C_f p a_f V / dt, i.e.
+  // ~1e-13 of M per step: measured continuity error 1.4e-13) and round-off; 1e-12 over 80 steps.
   EXPECT_LT(worst_mass, 1e-12);
   // rho is linear in p (Eq. 18): the pore-weighted mean pressure is the lumped answer
-  // whatever the waves do; 1e-9 of it covers M's round-off over rho0 / (C_f p) ~ 400.
+  // whatever the waves do, up to the mass drift times rho0 / (C_f p) ~ 400: 1e-9.
   EXPECT_NEAR(pv / vp, exact, 1e-9 * exact);
   // The plain cell mean also carries the a_f weighting and the waves left after the held
   // 40 us (3 acoustic transits, damped by implicit Euler), whose fundamental averages out:
@@ -328,8 +332,9 @@ TEST(PisoCore, NonFiniteInputsAndStatesThrow) {
   std::vector<double> p0(m.cells(), 0.0);
   p0[0] = 1e5;
   stiff.initialise(m, s, p0);
-  EXPECT_NE(error_of([&] { stiff.advance(m, s, 50 * 0.0025 * std::sqrt(4.4e-7), out); }).find("did not reach"),
-            std::string::npos);
+  const std::string msg = error_of([&] { stiff.advance(m, s, 50 * 0.0025 * std::sqrt(4.4e-7), out); });
+  std::printf("guard: %s\n", msg.c_str());
+  EXPECT_NE(msg.find("did not reach"), std::string::npos);
   // The failed step left the state as it was.
   EXPECT_EQ(stiff.pressure(), p0);
   for (int d = 0; d < 3; ++d)
