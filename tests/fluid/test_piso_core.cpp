@@ -151,6 +151,57 @@ TEST(PisoCore, SealedCompressionGivesTheLumpedPressureAndConservesMass) {
   EXPECT_GT(exact, 5e6);  // the test compresses: ~ K_f / n * 1e-3 = 5.7 MPa
 }
 
+// The same compression with the grains moving with the mesh (affinely, as Eq. 19 moves the
+// nodes) and a stiff drag tying the fluid to them (S = B v_s): with a uniform a_f no fluid
+// crosses a cell face relative to the mesh, so every cell must hold the lumped pressure at
+// every step. Any inconsistency between the mesh flux and the volume change (the space
+// conservation law) shows up as a non-uniform pressure.
+TEST(PisoCore, FluidCarriedWithTheMeshHoldsTheLumpedPressureInEveryCell) {
+  PisoOptions o;
+  const double L = 0.02, af0 = 0.4, B = 1e13;
+  StructuredMesh m({8, 8, 8}, Box{{0, 0, 0}, {L, L, L}});
+  const std::size_t N = m.cells();
+  SolidCells s = uniform_solids(N, af0, B);
+  std::vector<double> Vs(N);
+  for (std::size_t c = 0; c < N; ++c) Vs[c] = (1 - af0) * m.volumes()[c];
+  PisoCore core(o);
+  core.initialise(m, s, 0.0);
+  const double M0 = core.fluid_mass();
+  const double dt = 1e-6, step = L * 1e-3 / 6 / 40;
+  FluidCells out;
+  double first = 0, last = 0, exact = 0;
+  for (int k = 1; k <= 40; ++k) {
+    std::vector<mesh::Vec3> before(N);
+    for (std::size_t c = 0; c < N; ++c) before[c] = m.centre(c);
+    const double d = step * k;
+    m.move_to(Box{{d, d, d}, {L - d, L - d, L - d}});
+    for (std::size_t c = 0; c < N; ++c) {
+      s.af_old[c] = s.af[c];
+      s.af[c] = 1 - Vs[c] / m.volumes()[c];
+      for (int a = 0; a < 3; ++a) {
+        s.vs[a][c] = (m.centre(c)[a] - before[c][a]) / dt;  // the grains follow the mesh
+        s.S[a][c] = B * s.vs[a][c];
+      }
+    }
+    core.advance(m, s, dt, out);
+    double Vbox = 1, Vsol = 0;
+    for (int a = 0; a < 3; ++a) Vbox *= m.box().hi[a] - m.box().lo[a];
+    for (double v : Vs) Vsol += v;
+    exact = (M0 / (Vbox - Vsol) - o.rho0) / o.C_f;
+    last = 0;
+    for (std::size_t c = 0; c < N; ++c) last = std::max(last, std::abs(out.p[c] - exact));
+    if (k == 1) first = last;
+  }
+  std::printf("carried compression: lumped %.9g Pa, worst cell deviation after step 1 %.3g Pa, after "
+              "step 40 %.3g Pa (%.3g of the rise)\n", exact, first, last, last / exact);
+  // What remains is the start-up: the fluid, at rest, lags the grains by rho a_f / (B dt) =
+  // 4e-5 of their first move (measured 6.8 Pa; it scales as 1/B). It must
+  // not grow: a mesh flux inconsistent with the volume change adds to it every step (with
+  // the new face area in place of the move's mean area it grew by 1.4 Pa per step).
+  EXPECT_LT(first, 5e-6 * exact);
+  EXPECT_LT(last, first * 1.01);
+}
+
 // ---- c. Darcy limit -------------------------------------------------------------------------
 TEST(PisoCore, DarcyColumnGivesTheSuperficialVelocityAndALinearPressure) {
   PisoOptions o;
@@ -290,6 +341,11 @@ TEST(PisoCore, TimeStepAboveTheAcousticLimitThrowsNamingIt) {
   EXPECT_NE(msg.find("acoustic limit"), std::string::npos);
   EXPECT_NE(msg.find("every: {steps: N}"), std::string::npos);
   EXPECT_NE(msg.find("max_acoustic_courant"), std::string::npos);
+  // Swept volumes that describe more than the interval since the last step.
+  m.move_to(Box{{0, 0, 0}, {0.0999, 0.01, 0.01}});
+  m.move_to(Box{{0, 0, 0}, {0.0998, 0.01, 0.01}});
+  EXPECT_NE(error_of([&] { core.advance(m, s, lim / 2, out); }).find("move the mesh exactly once per advance"),
+            std::string::npos);
 }
 
 TEST(PisoCore, FluidFractionOutOfRangeThrows) {

@@ -37,6 +37,7 @@ struct PisoCore::Impl {
   std::vector<double> p;
   CellVector u;
   std::array<std::vector<double>, 3> phi;  // face mass flux relative to the mesh, towards +axis
+  std::array<double, 3> h_prev{};  // cell sizes on the mesh of the last step's end
   double mass = 0;
 
   // Connectivity and matrix patterns, built for one mesh size and reused every step.
@@ -265,6 +266,7 @@ void PisoCore::initialise(const mesh::StructuredMesh& m, const SolidCells& s,
     throw RunError(I.err("the initial pressure has " + std::to_string(p_initial.size()) +
                          " values for a mesh of " + std::to_string(m.cells()) + " cells"));
   I.build(m);
+  for (int a = 0; a < 3; ++a) I.h_prev[a] = (m.box().hi[a] - m.box().lo[a]) / m.n(a);
   I.p = p_initial;
   for (int d = 0; d < 3; ++d) I.u[d].assign(I.nc, 0.0);
   for (int a = 0; a < 3; ++a) I.phi[a].assign(m.faces(a), 0.0);
@@ -287,6 +289,12 @@ void PisoCore::advance(const mesh::StructuredMesh& m, const SolidCells& s, doubl
   if (I.nc != m.cells() || I.n != m.n()) I.build(m);  // after load
   if (!(dt > 0 && finite(dt))) throw RunError(I.err("time step dt = " + num(dt) + " s; it must be > 0"));
   I.check_inputs(m, s);
+  {  // the swept volumes must describe one move from the mesh the fluid last saw
+    const double v = I.h_prev[0] * I.h_prev[1] * I.h_prev[2], v_old = m.old_volumes()[0];
+    if (!(std::abs(v_old - v) <= 1e-9 * v))
+      throw RunError(I.err("the mesh's old cell volume " + num(v_old) + " m^3 is not that of the mesh at the "
+                           "last step's end (" + num(v) + " m^3); move the mesh exactly once per advance"));
+  }
   {
     const auto L = I.limits(m);
     const double tol = 1 + 1e-12;  // dt computed as the limit itself passes
@@ -322,8 +330,16 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
   const std::size_t N = I.nc;
   const auto& V = m.volumes();
   const auto& V0 = m.old_volumes();
-  double h[3];
+  double h[3], Am[3];
   for (int a = 0; a < 3; ++a) h[a] = (m.box().hi[a] - m.box().lo[a]) / I.n[a];
+  // The faces' areas averaged over the move, the area the swept volume was integrated over
+  // (structured_mesh.cpp): u . A_mean - swept / dt vanishes exactly for a fluid moving with
+  // the mesh, where u . A_new would leave a spurious flux u dA / 2 per face.
+  for (int a = 0; a < 3; ++a) {
+    const int p = (a + 1) % 3, q = (a + 2) % 3;
+    const double hp = I.h_prev[p], hq = I.h_prev[q], dp = h[p] - hp, dq = h[q] - hq;
+    Am[a] = hp * hq + 0.5 * (hp * dq + dp * hq) + dp * dq / 3;
+  }
 
   // Old mass and the density the momentum matrix uses (lagged: Eq. 18 with p^n).
   for (std::size_t c = 0; c < N; ++c) {
@@ -369,7 +385,7 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
         // no-slip at the wall's velocity: normal component swept / (A dt), tangential 0
         const double k = o.mu * s.af[c] * A / (0.5 * h[a]);
         Mv[I.diag_at[c]] += k;
-        I.b0[a][c] += k * m.swept(a)[F.f] / (A * dt);
+        I.b0[a][c] += k * m.swept(a)[F.f] / (Am[a] * dt);
       }
     }
   }
@@ -421,7 +437,7 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
     for (int a = 0; a < 3; ++a) {
       std::size_t q = 0;
       for (const auto& F : I.faces[a]) {
-        const double A = m.face_areas(a)[F.f], sw = m.swept(a)[F.f] / dt;
+        const double A = Am[a], sw = m.swept(a)[F.f] / dt;
         if (F.side < 0) {
           const auto& at = I.pair_at[a][q++];
           const double rf = 0.5 * (I.rho[F.lo] + I.rho[F.hi]);
@@ -466,7 +482,7 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
     // Complete the fluxes with the new pressure (same rho_f, D_f as the matrix).
     for (int a = 0; a < 3; ++a)
       for (const auto& F : I.faces[a]) {
-        const double A = m.face_areas(a)[F.f];
+        const double A = Am[a];
         if (F.side < 0) {
           const double rf = 0.5 * (I.rho[F.lo] + I.rho[F.hi]);
           const double af = 0.5 * (s.af[F.lo] + s.af[F.hi]);
@@ -531,6 +547,7 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
         }
       out.wall_p[a][side] = sum / area;
     }
+  for (int a = 0; a < 3; ++a) I.h_prev[a] = h[a];
 }
 
 namespace {
@@ -557,6 +574,7 @@ json PisoCore::save() const {
   if (!I.ready) throw RunError(I.err("save before initialise; nothing to save"));
   json j{{"format", "grainlab.piso_core/1"}, {"mass", I.mass}};
   j["p"] = bytes_of(I.p);
+  j["h"] = bytes_of(std::vector<double>(I.h_prev.begin(), I.h_prev.end()));
   for (int d = 0; d < 3; ++d) {
     j[std::string("u") + "xyz"[d]] = bytes_of(I.u[d]);
     j[std::string("phi") + "xyz"[d]] = bytes_of(I.phi[d]);
@@ -578,6 +596,10 @@ void PisoCore::load(const json& j) {
         throw InputError(I.o.who + ": the saved state's velocity and pressure differ in length");
     }
     I.mass = j.at("mass").get<double>();
+    std::vector<double> h;
+    doubles_from(j, "h", h, I.o.who);
+    if (h.size() != 3) throw InputError(I.o.who + ": the saved state's cell sizes are not 3 values");
+    for (int a = 0; a < 3; ++a) I.h_prev[a] = h[a];
   } catch (const json::exception& e) {
     throw InputError(I.o.who + ": the saved fluid state is incomplete (" + e.what() + ")");
   }
