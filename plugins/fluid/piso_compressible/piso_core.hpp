@@ -13,6 +13,9 @@
 //  - Face mass flux relative to the mesh (outward), with the mesh's swept volumes as the
 //    space conservation law (never V_new - V_old recomputed another way):
 //        phi_f = rho_f a_f,f (u_f . A - swept_f / dt)
+//    A the face's area averaged over the move (the area the swept volume integrates), so a
+//    fluid moving with the mesh crosses no face; the cell sizes of the last step's end are
+//    kept for it, and advance checks that the mesh moved once since.
 //    rho_f = mean of the two cells' densities, lagged one corrector; a_f,f = mean of the two
 //    cells' new a_f. u_f by momentum (Rhie-Chow-type) interpolation: HbyA interpolated to the
 //    face plus the compact face pressure gradient, u_f . A = HbyA_f . A - D_f A dp/dn with
