@@ -4,6 +4,7 @@
 // guards and save/load.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,9 +45,10 @@ std::string error_of(const std::function<void()>& f) {
 
 // ---- a. Acoustic pulse ------------------------------------------------------------------
 // A Gaussian pulse (sigma 10 cells, 1 kPa) in a sealed 4 m tube of 400 cells splits into
-// two halves travelling at c = 1/sqrt(C_f). Returns the speed of the right half's centroid
-// between t1 = 0.4 m / c and t2 = 1.4 m / c (the halves are 8 sigma apart at t1).
-double pulse_speed(double af) {
+// two halves travelling at c = 1/sqrt(C_f). Returns the speeds of the two halves' centroids
+// (right, left: positive away from x0) between t1 = 0.4 m / c and t2 = 1.4 m / c (the halves
+// are 8 sigma apart at t1).
+std::array<double, 2> pulse_speed(double af) {
   PisoOptions o;
   o.viscous = false;
   StructuredMesh m({400, 1, 1}, Box{{0, 0, 0}, {4, 0.01, 0.01}});
@@ -59,31 +61,34 @@ double pulse_speed(double af) {
   const double c = 1 / std::sqrt(o.C_f);
   const double dt = 0.5 * 0.01 / c;  // acoustic Courant 0.5
   FluidCells out;
-  auto centroid = [&] {
+  auto centroid = [&](bool right) {
     double w = 0, wx = 0;
     for (std::size_t q = 0; q < m.cells(); ++q)
-      if (m.centre(q)[0] > x0) w += out.p[q], wx += out.p[q] * m.centre(q)[0];
+      if ((m.centre(q)[0] > x0) == right) w += out.p[q], wx += out.p[q] * m.centre(q)[0];
     return wx / w;
   };
-  double t = 0, x1 = 0, t1 = 0;
+  double t = 0, xr = 0, xl = 0, t1 = 0;
   const int n1 = int(std::lround(0.4 / c / dt)), n2 = int(std::lround(1.4 / c / dt));
   for (int k = 1; k <= n2; ++k) {
     core.advance(m, s, dt, out);
     t += dt;
-    if (k == n1) x1 = centroid(), t1 = t;
+    if (k == n1) xr = centroid(true), xl = centroid(false), t1 = t;
   }
-  return (centroid() - x1) / (t - t1);
+  return {(centroid(true) - xr) / (t - t1), (xl - centroid(false)) / (t - t1)};
 }
 
 TEST(PisoCore, AcousticPulseTravelsAtTheSpeedOfSound) {
   const double c = 1 / std::sqrt(4.4e-7);  // 1507.6 m/s
-  const double v1 = pulse_speed(1.0), v04 = pulse_speed(0.4);
-  std::printf("acoustic pulse: c = %.6g m/s, a_f = 1: %.6g m/s (%.3g), a_f = 0.4: %.6g m/s (%.3g of a_f = 1)\n",
-              c, v1, v1 / c - 1, v04, v04 / v1 - 1);
+  const auto s1 = pulse_speed(1.0), s04 = pulse_speed(0.4);
+  const double v1 = s1[0], v04 = s04[0];
+  std::printf("acoustic pulse: c = %.6g m/s, a_f = 1: right %.6g m/s (%.3g), left %.6g m/s (%.3g); "
+              "a_f = 0.4: %.6g m/s (%.3g of a_f = 1)\n", c, v1, v1 / c - 1, s1[1], s1[1] / c - 1, v04, v04 / v1 - 1);
   // Measured -4.7e-6. 1e-4: implicit Euler's phase error at k c dt = 0.05 (sigma = 10 cells,
   // Courant 0.5) is O((k c dt)^2) at most, and its damping is symmetric about the centroid;
   // a wrong factor in the pressure equation (a_f, rho, D) changes c by that factor.
   EXPECT_NEAR(v1 / c, 1.0, 1e-4);
+  EXPECT_NEAR(s1[1] / c, 1.0, 1e-4);
+  EXPECT_NEAR(s04[1] / c, 1.0, 1e-4);
   // A uniform a_f scales every term of Eqs. 16-17 alike: the same speed to round-off
   // (measured 5e-15; 1e-12 allows the solvers, stopping at 1e-10, one different iteration).
   EXPECT_NEAR(v04 / v1, 1.0, 1e-12);
