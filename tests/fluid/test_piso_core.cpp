@@ -12,6 +12,8 @@
 #include <limits>
 #include <numbers>
 
+#include <omp.h>
+
 #include "grainlab/errors.hpp"
 #include "piso_core.hpp"
 
@@ -449,6 +451,23 @@ TEST(PisoCore, SaveLoadIsBitIdentical) {
   EXPECT_EQ(ref.fluid_mass(), second.fluid_mass());
   for (int a2 = 0; a2 < 3; ++a2)
     for (int side = 0; side < 2; ++side) EXPECT_EQ(ra.wall_p[a2][side], rb.wall_p[a2][side]);
+}
+
+// The core has no parallel region and Eigen's column-major sparse products are serial, but
+// the library is built with OpenMP (through grainlab_core): two threads must change no bit.
+TEST(PisoCore, ResultsDoNotDependOnTheThreadCount) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    Scene a;
+    PisoCore core(a.o);
+    core.initialise(a.m, a.s, 0.0);
+    FluidCells out;
+    for (int k = 1; k <= 5; ++k) a.step(k), core.advance(a.m, a.s, 1e-6, out);
+    return out.p;
+  };
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(1);
+  EXPECT_EQ(one, two);
 }
 
 // ---- Performance: the paper's 16^3 mesh ---------------------------------------------------------
