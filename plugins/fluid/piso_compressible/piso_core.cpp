@@ -389,7 +389,14 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
       }
     }
   }
-  for (std::size_t c = 0; c < N; ++c) I.aP[c] = Mv[I.diag_at[c]];
+  for (std::size_t c = 0; c < N; ++c) {
+    I.aP[c] = Mv[I.diag_at[c]];
+    // Only an inflow through a drained face lowers it (zero-gradient u carried in).
+    if (!(I.aP[c] > 0 && finite(I.aP[c])))
+      throw RunError(I.err("the momentum matrix's diagonal is " + num(I.aP[c]) + " in cell " + std::to_string(c) +
+                           ": the inflow through a drained face exceeds the cell's fluid mass per step; "
+                           "reduce dt (couple more often)"));
+  }
 
   // Predictor with the old pressure gradient.
   I.stats = PisoStats{};

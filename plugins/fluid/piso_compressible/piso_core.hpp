@@ -82,7 +82,7 @@ struct PisoStats {
 
 class PisoCore {
  public:
-  explicit PisoCore(PisoOptions o);
+  explicit PisoCore(PisoOptions o);  // InputError naming o.who for an option out of range
   ~PisoCore();
   PisoCore(PisoCore&&) noexcept;
   PisoCore& operator=(PisoCore&&) noexcept;
