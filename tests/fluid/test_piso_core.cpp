@@ -255,6 +255,56 @@ TEST(PisoCore, DarcyColumnGivesTheSuperficialVelocityAndALinearPressure) {
   EXPECT_NE(msg.find("raise max_courant"), std::string::npos) << msg;
 }
 
+// A column compressed by its drained top (a filter stone moving down at constant speed, the
+// base fixed and sealed), the grains moving with the mesh, a stiff drag: once steady, the
+// pore fluid the compression expels, a_f (u - v_s) = -eps_rate z (z from the base), leaves
+// through the moving drained face, so p = (B / a_f^2) eps_rate (H^2 - z^2) / 2 (Darcy with
+// k = mu a_f^2 / B). Checks the mesh flux at a moving drained face and the drag's S.
+TEST(PisoCore, ColumnSqueezedThroughItsMovingDrainedFaceGivesTheParabolicPressure) {
+  PisoOptions o;
+  const double H0 = 0.1, af0 = 0.4, B = 1e9;
+  o.faces[2][1] = {true, 0.0};
+  o.max_acoustic_courant = 1e4;  // steady state wanted: big implicit steps
+  StructuredMesh m({1, 1, 20}, Box{{0, 0, 0}, {0.01, 0.01, H0}});
+  const std::size_t N = m.cells();
+  SolidCells s = uniform_solids(N, af0, B);
+  std::vector<double> Vs(N);
+  for (std::size_t c = 0; c < N; ++c) Vs[c] = (1 - af0) * m.volumes()[c];
+  PisoCore core(o);
+  core.initialise(m, s, 0.0);
+  const double Td = H0 * H0 * B / (af0 * o.rho0 / o.C_f), dt = Td / 50;
+  const double v_top = 1e-4 * H0 / (5 * Td);  // 1e-4 strain over 5 T_d
+  FluidCells out;
+  for (int k = 1; k <= 250; ++k) {
+    std::vector<double> before(m.centres(2));
+    m.move_to(Box{{0, 0, 0}, {0.01, 0.01, H0 - v_top * dt * k}});
+    for (std::size_t c = 0; c < N; ++c) {
+      s.af_old[c] = s.af[c];
+      s.af[c] = 1 - Vs[c] / m.volumes()[c];
+      s.vs[2][c] = (m.centres(2)[c] - before[c]) / dt;
+      s.S[2][c] = B * s.vs[2][c];
+    }
+    core.advance(m, s, dt, out);
+  }
+  const double H = m.box().hi[2], rate = v_top / H, af = s.af[0];
+  const double p_base = B / (af * af) * rate * H * H / 2;
+  double worst = 0;
+  for (std::size_t c = 0; c < N; ++c) {
+    const double z = m.centres(2)[c];
+    worst = std::max(worst, std::abs(out.p[c] - B / (af * af) * rate * (H * H - z * z) / 2) / p_base);
+  }
+  std::printf("squeezed column: p(base) = %.6g Pa, worst cell error %.3g of it, wall_p(base) %.6g Pa\n", p_base,
+              worst, out.wall_p[2][0]);
+  // Measured 1.3e-4 of p(base). 1e-3 allows for the half-cell difference at the drained face
+  // (one-sided, first order for a quadratic profile), a_f and H changing by 1e-4 during the
+  // run and the start-up transient (e^(-pi^2/4 * 5) = 4e-6).
+  EXPECT_LT(worst, 1e-3);
+  // The base's pressure is extrapolated from the cell with its Gauss gradient, whose sealed
+  // face (zero gradient) halves it: measured 7.4e-4 high; 2e-3.
+  EXPECT_NEAR(out.wall_p[2][0], p_base, 2e-3 * p_base);
+  EXPECT_EQ(out.wall_p[2][1], 0.0);
+}
+
 // ---- d. Terzaghi consolidation (fixed skeleton) ----------------------------------------------
 // One-dimensional, drained at the top (zeta = 0 is the drained face, zeta = H the sealed
 // base): p / p0 = sum_m 2 / M sin(M zeta / H) exp(-M^2 T), M = pi (2 m + 1) / 2, T = c_v t / H^2;
