@@ -454,6 +454,25 @@ TEST(PisoCore, NonFiniteInputsAndStatesThrow) {
     for (double v : stiff.velocity()[d]) EXPECT_EQ(v, 0.0);
 }
 
+TEST(PisoCore, OptionsOutOfRangeAreInputErrors) {
+  auto refused = [](auto change) {
+    PisoOptions o;
+    o.who = "/fluid";
+    change(o);
+    try {
+      PisoCore core(o);
+    } catch (const InputError& e) {
+      return std::string(e.what()).rfind("/fluid: ", 0) == 0;
+    }
+    return false;
+  };
+  EXPECT_TRUE(refused([](PisoOptions& o) { o.C_f = 0; }));
+  EXPECT_TRUE(refused([](PisoOptions& o) { o.rho0 = -1; }));
+  EXPECT_TRUE(refused([](PisoOptions& o) { o.correctors = 0; }));
+  EXPECT_TRUE(refused([](PisoOptions& o) { o.max_acoustic_courant = 0; }));
+  EXPECT_FALSE(refused([](PisoOptions&) {}));
+}
+
 // ---- f. save / load ----------------------------------------------------------------------------
 // A 3D case with everything on: a moving mesh, a drained face, non-uniform a_f changing in
 // time, drag and an explicit exchange.
