@@ -11,3 +11,12 @@ target_include_directories(cell_flow_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS}
 # the grains' drag and the fluid's cells, the gradient force, checkpoints, the cell guard.
 grainlab_add_test(field_coupling_tests SOURCES test_field_coupling.cpp ../engine/engine_fixture.cpp
   LIBRARIES grainlab_fluid_field)
+# grainlab_piso_core (docs/fluid-piso.md): the PISO solver of Eqs. 16-18 on the moving mesh
+# against exact answers (acoustic speed, sealed compression, Darcy, Terzaghi), its guards,
+# save/load and the cost of a 16^3 step.
+grainlab_add_test(piso_core_tests SOURCES test_piso_core.cpp LIBRARIES grainlab_piso_core TIMEOUT 300)
+# The field solvers as plugins on particles: sealed limit against the lumped fluid, a
+# settling sphere's terminal slip, statistics per coupling, resume, the acoustic guard.
+grainlab_add_test(field_solver_tests SOURCES test_field_solvers.cpp ../engine/engine_fixture.cpp
+  LIBRARIES ${HDF5_C_LIBRARIES} TIMEOUT 300)
+target_include_directories(field_solver_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
