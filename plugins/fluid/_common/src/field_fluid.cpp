@@ -2,6 +2,7 @@
 #include "grainlab/fluid/field_fluid.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -102,8 +103,11 @@ void FieldFluid::stage_begin(SimState& s) {
 }
 
 void FieldFluid::advance(SimState& s, double dt) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
   const SolidCells& solid = coupling_->gather(s, *drag_, rho_, mu_, initialised_ ? &cells_.u : nullptr);
   const mesh::StructuredMesh& m = coupling_->mesh();
+  const auto t1 = clock::now();
   if (!initialised_) {
     core_initialise(m, solid, u0_);
     cells_.resize(m.cells());
@@ -117,7 +121,11 @@ void FieldFluid::advance(SimState& s, double dt) {
     core_advance(m, solid, dt, cells_);
   }
   ++couplings_;
+  const auto t2 = clock::now();
   publish(s, coupling_->apply(s, cells_, gradp_));
+  const auto t3 = clock::now();
+  wall_ = {std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
+           std::chrono::duration<double>(t3 - t2).count()};
 }
 
 void FieldFluid::publish(SimState& s, const std::array<double, 3>& total) {
@@ -151,6 +159,11 @@ void FieldFluid::record(const SimState& s, Recorder& r, const std::string& group
   row.emplace_back("u", mean_p_);
   row.emplace_back("pore_pressure_spread", FieldCoupling::pressure_spread(cells_));
   row.emplace_back("fluid_mass", core_fluid_mass());
+  // Wall time of this coupling's parts (s): the grains to cells (mesh, overlap table,
+  // drag law), the solver, the cells back to the grains. Not bitwise reproducible.
+  row.emplace_back("wall_gather", wall_[0]);
+  row.emplace_back("wall_solve", wall_[1]);
+  row.emplace_back("wall_apply", wall_[2]);
   r.row(group, row);
 }
 

@@ -74,6 +74,7 @@ class FieldFluid : public FluidSolver {
   double mean_p_ = 0, porosity_ = 1;
   std::vector<double> wall_p_;
   std::int64_t couplings_ = 0;
+  std::array<double, 3> wall_{0, 0, 0};  // the last coupling's gather, solve, apply (s)
 };
 
 }  // namespace grainlab::fluid
