@@ -38,4 +38,23 @@ inline Packing random_packing(const Box& b, double h, std::size_t n, unsigned se
   return p;
 }
 
+// n spheres as random_packing places them (radii, wall margins) but free to overlap each
+// other: as many as a timing needs on a small mesh (18,000 of these radii do not fit in
+// 16^3 cells without overlaps). A sphere's overlap cost does not depend on its neighbours.
+inline Packing random_cloud(const Box& b, double h, std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Packing p;
+  while (p.size() < n) {
+    const double r = h * (0.3 + 0.77 * u(rng));
+    double c[3];
+    for (int a = 0; a < 3; ++a) c[a] = b.lo[a] + 0.9 * r + u(rng) * (b.hi[a] - b.lo[a] - 1.8 * r);
+    p.x.push_back(c[0]);
+    p.y.push_back(c[1]);
+    p.z.push_back(c[2]);
+    p.r.push_back(r);
+  }
+  return p;
+}
+
 }  // namespace grainlab::mesh::scenes

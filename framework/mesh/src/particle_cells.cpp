@@ -8,6 +8,7 @@
 #include "grainlab/errors.hpp"
 #include "grainlab/mesh/interpolate.hpp"
 #include "grainlab/mesh/sphere_box.hpp"
+#include "sphere_grid.hpp"
 
 namespace grainlab::mesh {
 
@@ -41,15 +42,21 @@ void fill_exact(const StructuredMesh& m, const Spheres& s, std::size_t p, Partic
   const Vec3 c{s.x[p], s.y[p], s.z[p]};
   const double r = s.radius[p] > 0 ? s.radius[p] : 0.0;
   const auto b = bbox_cells(m, c, r);
-  std::size_t e = t.first[p];
+  // All the sphere's cells at once: the ball's cuts at the footprint's nodes are shared by
+  // the cells around them (sphere_grid.hpp).
+  const std::size_t e0 = t.first[p];
+  std::size_t e = e0;
   double inside = 0;
+  if (r > 0) {
+    std::array<std::span<const double>, 3> nodes;
+    for (int a = 0; a < 3; ++a)
+      nodes[a] = std::span<const double>(m.nodes(a)).subspan(b[a][0], b[a][1] - b[a][0] + 2);
+    detail::sphere_grid_volumes(c, r, nodes, std::span<double>(t.volume).subspan(e0, t.first[p + 1] - e0));
+  }
   for (int k = b[2][0]; k <= b[2][1]; ++k)
     for (int j = b[1][0]; j <= b[1][1]; ++j)
       for (int i = b[0][0]; i <= b[0][1]; ++i, ++e) {
-        const Vec3 lo{m.nodes(0)[i], m.nodes(1)[j], m.nodes(2)[k]};
-        const Vec3 hi{m.nodes(0)[i + 1], m.nodes(1)[j + 1], m.nodes(2)[k + 1]};
         t.cell[e] = m.index(i, j, k);
-        t.volume[e] = sphere_box_volume(c, r, lo, hi);
         inside += t.volume[e];
       }
   t.inside[p] = inside;

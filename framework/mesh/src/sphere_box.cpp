@@ -6,15 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <vector>
+#include <span>
+
+#include "sphere_grid.hpp"
 
 namespace grainlab::mesh {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// Quadrature: levels until two successive estimates agree to this (relative) or abs_tol.
-constexpr double kRelTol = 1e-11;
 
 // Area of the disc of radius R intersected with [0, a] x [0, b], a, b >= 0:
 // int_0^a min(b, sqrt(R^2 - x^2)) dx. The chord at height b meets x = xb = sqrt(R^2 - b^2);
@@ -37,57 +37,6 @@ double signed_quadrant_rect(double R, double x, double y) {
   const double v = quadrant_rect(R, std::abs(x), std::abs(y));
   return (x < 0) != (y < 0) ? -v : v;
 }
-
-// Tanh-sinh (double exponential) nodes: x = tanh(pi/2 sinh t), weight
-// pi/2 cosh t / cosh^2(pi/2 sinh t), on t = k h for |t| <= 4 (weights below 1e-36 beyond),
-// nested levels h = 1/2, 1/4, ... (a level adds the odd multiples). Stored as the distance
-// to the interval end, 1 - x = 2 / (1 + exp(2u)), so nodes near the ends keep their digits.
-struct TanhSinh {
-  static constexpr int kLevels = 8;  // h down to 1/256
-  static constexpr double kH0 = 0.5, kTmax = 4.0;
-  struct Node {
-    double comp, w;
-  };
-  std::vector<Node> level[kLevels];
-  double w0 = kPi / 2;  // the node t = 0 (x = 0)
-  TanhSinh() {
-    for (int l = 0; l < kLevels; ++l) {
-      const double h = kH0 / double(1 << l);
-      for (int k = 1; k * h <= kTmax; ++k) {
-        if (l > 0 && k % 2 == 0) continue;
-        const double t = k * h, u = kPi / 2 * std::sinh(t), ch = std::cosh(u);
-        level[l].push_back({2.0 / (1.0 + std::exp(2 * u)), kPi / 2 * std::cosh(t) / (ch * ch)});
-      }
-    }
-  }
-  static const TanhSinh& get() {
-    static const TanhSinh t;
-    return t;
-  }
-  // int_a^b f, to round-off for integrands analytic inside (a, b) with algebraic end
-  // behaviour (sqrt, x^(3/2)): levels from h = 1/8 on until two successive estimates
-  // agree to kRelTol = 1e-11, or abs_tol. The error falls like exp(-c / h), so the digits
-  // about double per level: the finer estimate is then at round-off (tests: mirrored boxes
-  // agree to 1.5e-15 of the sphere volume; 1e-9 / 1e-10 left 5e-15 there at 0.6 / 0.7 x
-  // the time; 1e-12 changed nothing at 1.2 x).
-  template <class F>
-  double integrate(F&& f, double a, double b, double abs_tol) const {
-    const double half = 0.5 * (b - a);
-    if (!(half > 0)) return 0.0;
-    double sum = w0 * f(a + half);
-    double prev = 0;
-    for (int l = 0; l < kLevels; ++l) {
-      for (const Node& n : level[l]) {
-        const double d = half * n.comp;
-        sum += n.w * (f(a + d) + f(b - d));
-      }
-      const double est = sum * (kH0 / double(1 << l)) * half;
-      if (l >= 2 && std::abs(est - prev) <= std::max(kRelTol * std::abs(est), abs_tol)) return est;
-      prev = est;
-    }
-    return prev;
-  }
-};
 
 }  // namespace
 
@@ -145,44 +94,12 @@ double sphere_box_volume(const std::array<double, 3>& c, double r, const std::ar
     // slab a < z < b: pi int (r^2 - z^2) dz, factored so a thin slab keeps its digits
     return kPi * (b - a) * (r * r - (a * a + a * b + b * b) / 3);
   }
-  // Integrate the disc-rectangle area along one axis k: A(t) = area(disc of radius
-  // sqrt(r^2 - t^2) and the box's rectangle in the other two axes p, q). k is the axis
-  // with the most cut planes (its planes become integration limits, which cost nothing,
-  // and the rectangle keeps the fewest cut sides). A's formula changes where the disc
-  // radius equals the distance of a cut side (|x|) or of a corner (sqrt(x^2 + y^2)); there
-  // A has sqrt or x^(3/2) behaviour, so the pieces between those t are integrated
-  // separately.
-  int k = 0, most = -1;
-  for (int a = 0; a < 3; ++a) {
-    const int n = int(u0[a] > -r) + int(u1[a] < r);
-    if (n > most) most = n, k = a;
-  }
-  const int p = (k + 1) % 3, q = (k + 2) % 3;
-  const double r2 = r * r;
-  double brk[2 + 2 * 8];
-  int nb = 0;
-  brk[nb++] = u0[k];
-  auto add = [&](double d2) {
-    if (!(d2 < r2)) return;  // a side or corner at the sphere's distance or beyond
-    const double tb = std::sqrt(r2 - d2);
-    if (tb < u1[k] && tb > u0[k]) brk[nb++] = tb;
-    if (-tb < u1[k] && -tb > u0[k]) brk[nb++] = -tb;
-  };
-  const double xs[2] = {u0[p], u1[p]}, ys[2] = {u0[q], u1[q]};
-  for (double x : xs) add(x * x);
-  for (double y : ys) add(y * y);
-  for (double x : xs)
-    for (double y : ys) add(x * x + y * y);
-  brk[nb++] = u1[k];
-  std::sort(brk, brk + nb);
-  auto area = [&](double t) {
-    return disc_rectangle_area(std::sqrt(std::max(0.0, r2 - t * t)), u0[p], u1[p], u0[q], u1[q]);
-  };
-  const TanhSinh& ts = TanhSinh::get();
+  // Cut on two or three axes: the box expanded into closed-form half-space cuts of the
+  // ball (sphere_grid.hpp), the same kernel as the mesh's pieces.
   double v = 0;
-  for (int m = 0; m + 1 < nb; ++m)
-    if (brk[m + 1] > brk[m])
-      v += ts.integrate(area, brk[m], brk[m + 1], 1e-17 * kPi * r2 * (brk[m + 1] - brk[m]));
+  const double xs[2] = {lo[0], hi[0]}, ys[2] = {lo[1], hi[1]}, zs[2] = {lo[2], hi[2]};
+  detail::sphere_grid_volumes(c, r, {std::span<const double>(xs), std::span<const double>(ys),
+                                     std::span<const double>(zs)}, std::span<double>(&v, 1));
   return v;
 }
 

@@ -8,9 +8,9 @@ namespace grainlab::mesh {
 
 // Exact volume of the sphere (centre c, radius r) intersected with the axis-aligned box
 // [lo, hi] (any box, also thinner than the sphere; empty box: 0). Closed forms where the
-// sphere is inside, outside or cut along one axis only (cap, slab); otherwise the
-// disc-rectangle area (closed form) integrated along one axis by tanh-sinh quadrature on the
-// pieces between the breakpoints of that area's formula: round-off accuracy.
+// sphere is inside, outside or cut along one axis only (cap, slab); otherwise the box's
+// indicator expanded, by the mirror symmetry, into closed-form volumes of the ball cut by
+// one, two or three half-spaces (no quadrature): round-off accuracy.
 double sphere_box_volume(const std::array<double, 3>& c, double r, const std::array<double, 3>& lo,
                          const std::array<double, 3>& hi);
 
