@@ -1,6 +1,7 @@
 // The exact shortcuts of mesh::sphere_box_volume (a box in the sphere's bounding box but
 // outside it, or wholly inside it), which the mesh's cells hit at every sphere's corners;
-// the closed forms and the quadrature are tested in tests/servo/test_interior.cpp.
+// the closed forms and the half-space expansion are tested in tests/servo/test_interior.cpp
+// and against the former quadrature in test_overlap_reference.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +15,7 @@ TEST(SphereBoxShortcuts, CornerBoxOutsideAndSmallBoxInside) {
   const std::array<double, 3> c{0, 0, 0};
   // Corner box [0.6, 1]^3: inside the bounding box, nearest point at 0.6 sqrt(3) > r: 0.
   EXPECT_EQ(sphere_box_volume(c, r, {0.6, 0.6, 0.6}, {1, 1, 1}), 0.0);
-  // Just inside that distance: a sliver, positive and tiny (the quadrature path).
+  // Just inside that distance: a sliver, positive and tiny (the half-space expansion).
   const double d = 1 / std::sqrt(3.0) - 1e-3;
   const double v = sphere_box_volume(c, r, {d, d, d}, {1, 1, 1});
   EXPECT_GT(v, 0.0);

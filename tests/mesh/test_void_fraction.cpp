@@ -87,7 +87,7 @@ TEST(VoidFraction, ExactIsContinuousAcrossFacesCentroidJumps) {
 TEST(VoidFraction, ClippedPartBeyondTheWall) {
   // A sphere whose centre is d inside the lower z wall: the clipped part is the cap of
   // height r - d (closed form); the cells hold the rest. A centre beyond the wall (d < 0)
-  // too. Tolerance 1e-13 of V_p (the pieces are quadratures at round-off; summed over
+  // too. Tolerance 1e-13 of V_p (the pieces are at round-off of V_p; summed over
   // ~30 cells).
   StructuredMesh m({16, 16, 16}, kBox);
   const double h = m.nodes(0)[1] - m.nodes(0)[0], r = 1.07 * h;

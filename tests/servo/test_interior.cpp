@@ -56,10 +56,9 @@ TEST(SphereBoxVolume, InsideOutside) {
 TEST(SphereBoxVolume, OnePlaneIsACap) {
   // One plane at distance d from the centre: the cap pi h^2 (3r - h) / 3 on either side.
   // Closed form against closed form: 1e-14 relative (a few ulps of the cap expression).
-  // The same cap halved by a plane through the centre goes through the quadrature: the
-  // mirror symmetry makes it exactly half. Its error is round-off of the sphere's volume
-  // (the disc-rectangle area of a thin segment is a difference of near-equal corner areas),
-  // so the tolerance is 1e-15 of the sphere volume (relative to a tiny cap it is larger:
+  // The same cap halved by a plane through the centre goes through the half-space
+  // expansion: the mirror symmetry makes it exactly half. Its error is round-off of the
+  // sphere's volume (the closed form of a thin piece is a difference of O(1) terms), so the tolerance is 1e-15 of the sphere volume (relative to a tiny cap it is larger:
   // ~1e-11 for h = 0.001 r, printed).
   const double r = 1.3;
   const V3 c{0.1, -0.2, 0.3};
@@ -79,7 +78,7 @@ TEST(SphereBoxVolume, OnePlaneIsACap) {
       worst_half = std::max(worst_half, std::abs(half - 0.5 * cap(r, h)) / sphere(r));
       worst_half_rel = std::max(worst_half_rel, rel(half, 0.5 * cap(r, h)));
     }
-  std::printf("  cap: worst relative error %.2e (closed form); half cap (quadrature): %.2e of "
+  std::printf("  cap: worst relative error %.2e (closed form); half cap (expansion): %.2e of "
               "the sphere volume, %.2e relative\n", worst_cap, worst_half, worst_half_rel);
   EXPECT_LT(worst_cap, 1e-14);
   EXPECT_LT(worst_half, 1e-15);
@@ -87,7 +86,7 @@ TEST(SphereBoxVolume, OnePlaneIsACap) {
 
 TEST(SphereBoxVolume, PlanesThroughTheCentre) {
   // 1/2, 1/4, 1/8 of the sphere exactly (by symmetry); 4e-16 relative = a few ulps (the
-  // quadrature's pieces add up to round-off).
+  // expansion's terms add up to round-off).
   const double r = 2.5e-4;
   const V3 c{1e-3, 1e-3, 1e-3};
   const double V = sphere(r);
@@ -114,8 +113,8 @@ TEST(SphereBoxVolume, PlanesThroughTheCentre) {
 
 TEST(SphereBoxVolume, ThinSlab) {
   // A slab thinner than the sphere (a < z < b, both inside), against the antiderivative
-  // (the closed-form path): 1e-14 relative (a few ulps). Halved by a plane through the centre, or as four quarters
-  // (the quadrature path): round-off of the sphere volume, 1e-15 of it (relative to a
+  // (the closed-form path): 1e-14 relative (a few ulps). Halved by a plane through the
+  // centre, or as four quarters (the half-space expansion): round-off of the sphere volume, 1e-15 of it (relative to a
   // 0.001 r slab that is ~1e-12, printed).
   const double r = 1.0;
   const V3 c{0, 0, 0};
@@ -141,16 +140,17 @@ TEST(SphereBoxVolume, ThinSlab) {
       quad(sum, want);
     }
   }
-  std::printf("  thin slab: worst relative error %.2e (closed form); quadrature %.2e of the "
+  std::printf("  thin slab: worst relative error %.2e (closed form); expansion %.2e of the "
               "sphere volume, %.2e relative\n", worst, worst_q, worst_q_rel);
   EXPECT_LT(worst, 1e-14);
   EXPECT_LT(worst_q, 1e-15);
 }
 
 TEST(SphereBoxVolume, ContinuousAsAFaceSweepsThrough) {
-  // The upper x face of a box that also cuts y and z (quadrature with corners) sweeps
-  // through the sphere, including the positions where the formula changes (the face at a
-  // corner's or a side's distance, at the sphere's edge: the switch to the closed forms).
+  // The upper x face of a box that also cuts y and z (the half-space expansion with
+  // corners) sweeps through the sphere, including the positions where the formula changes
+  // (the face at a corner's or a side's distance, at the sphere's edge: the switch to the
+  // closed forms).
   // Between near-equal positions x and x + dx (dx = 1e-9 r) the volume changes by
   // dx A(x) (A: the cross-section, O(dx^2) beyond); a jump at a formula switch would show
   // as a deviation above round-off, which is ~1e-16 of the volume: tolerance 1e-14 V.

@@ -126,8 +126,8 @@ void particle_cells(const StructuredMesh& m, const Spheres& s, Weights method, P
   t.weight.resize(ne);
   t.inside.assign(np, 0.0);
   t.clipped.assign(np, 0.0);
-  // Exact overlaps cost very different times per particle (inside: one closed form; cut by
-  // faces: quadrature per cell): dynamic chunks balance them without changing any result.
+  // Exact overlaps cost different times per particle (more cells and node pairs for a
+  // large sphere): dynamic chunks balance them without changing any result.
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::ptrdiff_t pi = 0; pi < n; ++pi) {
     const std::size_t p = std::size_t(pi), e = t.first[p];

@@ -69,7 +69,7 @@ double sphere_box_volume(const std::array<double, 3>& c, double r, const std::ar
     }
   }
   if (ncut == 0) return 4.0 / 3.0 * kPi * r * r * r;
-  // Exact shortcuts before any quadrature (the mesh's cells at a sphere's bounding-box
+  // Exact shortcuts before the expansion (the mesh's cells at a sphere's bounding-box
   // corners are often wholly outside it, small cells in a large sphere wholly inside): the
   // box's nearest point farther than r -> 0; its farthest corner within r -> its volume.
   double near2 = 0, far2 = 0;
