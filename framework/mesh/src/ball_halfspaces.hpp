@@ -38,10 +38,12 @@ inline Edge ball_edge(double a, double b) {
   e.b = b;
   const double s2 = 1 - a * a - b * b;
   if (!(s2 > 0)) return e;
+  // s > 0 here, so atan of the quotient (cheaper than atan2; an overflow to inf gives pi/2)
   e.s = std::sqrt(s2);
-  e.ta = std::atan2(a, e.s);
-  e.tb = std::atan2(b, e.s);
-  e.g = std::atan2(a * b, e.s);
+  const double inv = 1 / e.s;
+  e.ta = std::atan(a * inv);
+  e.tb = std::atan(b * inv);
+  e.g = std::atan(a * b * inv);
   e.meets = true;
   return e;
 }
