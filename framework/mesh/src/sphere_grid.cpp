@@ -1,7 +1,7 @@
 // Per sphere: the half-space cuts of the unit ball at the footprint's nodes, once, then
 // every cell by expanding its box into them (sphere_grid.hpp, docs/mesh.md "Solid volume
 // fraction"). The cost is in the arctangents of the node pairs (ball_edge); the corners
-// reuse them, and a cell is a sum of at most 27 table entries.
+// reuse them, and a cell is a signed sum of at most 27 table entries.
 #include "sphere_grid.hpp"
 
 #include <algorithm>
@@ -72,6 +72,7 @@ struct Scratch {
   Axis axis[3];
   std::vector<Edge> xy, xz, yz;
   std::vector<double> table;  // (nx + 1) x (ny + 1) x (nz + 1), index 0 per axis = no cut
+  std::vector<double> by_x, by_xy;  // the table with x, then x and y, expanded over the cells
 };
 
 // table(p, q, s): the unit ball cut by the half-spaces of x-node p, y-node q, z-node s
@@ -117,39 +118,56 @@ void sphere_grid_volumes(const std::array<double, 3>& c, double r,
   thread_local Scratch w;
   for (int a = 0; a < 3; ++a) w.axis[a].build(nodes[a], c[a], r);
   fill_table(w);
-  const std::size_t sy = w.axis[0].t.size() + 1, sz = sy * (w.axis[1].t.size() + 1);
+  const auto &X = w.axis[0].cells, &Y = w.axis[1].cells, &Z = w.axis[2].cells;
+  const std::size_t mx = X.size(), my = Y.size(), mz = Z.size();
+  const std::size_t px = w.axis[0].t.size() + 1, py = w.axis[1].t.size() + 1;
+  const std::size_t pz = w.axis[2].t.size() + 1;
+  // The expansion, one axis at a time (sum factorisation, no branches: a coefficient of a
+  // node beyond the sphere is 0 and its table index 0): x cells over the table, then y,
+  // then z.
+  w.by_x.resize(mx * py * pz);
+  w.by_xy.resize(mx * my * pz);
   const double* T = w.table.data();
+  for (std::size_t qs = 0; qs < py * pz; ++qs)
+    for (std::size_t i = 0; i < mx; ++i) {
+      const Axis::Cell& x = X[i];
+      const double* t = T + px * qs;
+      w.by_x[i + mx * qs] = x.coef[0] * t[x.index[0]] + x.coef[1] * t[x.index[1]] + x.coef[2] * t[x.index[2]];
+    }
+  for (std::size_t s = 0; s < pz; ++s)
+    for (std::size_t j = 0; j < my; ++j) {
+      const Axis::Cell& y = Y[j];
+      for (std::size_t i = 0; i < mx; ++i) {
+        const double* a = w.by_x.data() + i + mx * py * s;
+        w.by_xy[i + mx * (j + my * s)] = y.coef[0] * a[mx * y.index[0]] + y.coef[1] * a[mx * y.index[1]] +
+                                          y.coef[2] * a[mx * y.index[2]];
+      }
+    }
   const double r3 = r * r * r;
   std::size_t e = 0;
-  for (const Axis::Cell& z : w.axis[2].cells)
-    for (const Axis::Cell& y : w.axis[1].cells)
-      for (const Axis::Cell& x : w.axis[0].cells) {
+  for (std::size_t k = 0; k < mz; ++k) {
+    const Axis::Cell& z = Z[k];
+    for (std::size_t j = 0; j < my; ++j) {
+      const Axis::Cell& y = Y[j];
+      for (std::size_t i = 0; i < mx; ++i, ++e) {
+        const Axis::Cell& x = X[i];
         const double box = x.width * y.width * z.width;
-        double& v = out[e++];
         if (x.near * x.near + y.near * y.near + z.near * z.near >= 1) {
-          v = 0;  // beyond the sphere: exactly nothing
+          out[e] = 0;  // beyond the sphere: exactly nothing
           continue;
         }
         if (x.far * x.far + y.far * y.far + z.far * z.far <= 1) {
-          v = box;  // inside the sphere: exactly the cell
+          out[e] = box;  // inside the sphere: exactly the cell
           continue;
         }
-        double sum = 0;
-        for (int k = 0; k < 3; ++k) {
-          if (z.coef[k] == 0) continue;
-          const double* Tk = T + z.index[k] * sz;
-          for (int j = 0; j < 3; ++j) {
-            if (y.coef[j] == 0) continue;
-            const double* Tj = Tk + y.index[j] * sy;
-            double row = 0;
-            for (int i = 0; i < 3; ++i)
-              if (x.coef[i] != 0) row += x.coef[i] * Tj[x.index[i]];
-            sum += z.coef[k] * y.coef[j] * row;
-          }
-        }
+        const double* b = w.by_xy.data() + i + mx * j;
+        const double sum = z.coef[0] * b[mx * my * z.index[0]] + z.coef[1] * b[mx * my * z.index[1]] +
+                           z.coef[2] * b[mx * my * z.index[2]];
         // The true value lies in [0, box]; round-off of the sphere's volume may not.
-        v = std::clamp(sum * r3, 0.0, box);
+        out[e] = std::clamp(sum * r3, 0.0, box);
       }
+    }
+  }
 }
 
 }  // namespace grainlab::mesh::detail
