@@ -5,7 +5,9 @@
 #include "sphere_grid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "ball_halfspaces.hpp"
