@@ -33,3 +33,21 @@ endif()
 add_library(grainlab_sundials INTERFACE)
 target_include_directories(grainlab_sundials INTERFACE ${GRAINLAB_SUNDIALS_INC})
 target_link_libraries(grainlab_sundials INTERFACE ${GRAINLAB_SUNDIALS_CVODE} ${GRAINLAB_SUNDIALS_NVEC})
+
+# The sparse direct (KLU, SuiteSparse) and Krylov (SPGMR) linear solvers for CVODE's Newton
+# iteration, and the compressed sparse matrix they share (fluid/cvode_compressible).
+find_library(GRAINLAB_SUNDIALS_KLU sundials_sunlinsolklu)
+find_library(GRAINLAB_SUNDIALS_SPARSE sundials_sunmatrixsparse)
+find_library(GRAINLAB_SUNDIALS_SPGMR sundials_sunlinsolspgmr)
+if(NOT GRAINLAB_SUNDIALS_KLU OR NOT GRAINLAB_SUNDIALS_SPARSE OR NOT GRAINLAB_SUNDIALS_SPGMR)
+  message(FATAL_ERROR "grainlab needs SUNDIALS' KLU, sparse-matrix and SPGMR modules: install them with\n  apt-get install libsundials-dev")
+endif()
+find_path(GRAINLAB_KLU_INC klu.h PATH_SUFFIXES suitesparse)
+find_library(GRAINLAB_KLU_LIB klu)
+if(NOT GRAINLAB_KLU_INC OR NOT GRAINLAB_KLU_LIB)
+  message(FATAL_ERROR "grainlab needs KLU (SuiteSparse): install it with\n  apt-get install libsuitesparse-dev")
+endif()
+add_library(grainlab_sundials_sparse INTERFACE)
+target_include_directories(grainlab_sundials_sparse INTERFACE ${GRAINLAB_KLU_INC})
+target_link_libraries(grainlab_sundials_sparse INTERFACE grainlab_sundials ${GRAINLAB_SUNDIALS_KLU}
+  ${GRAINLAB_SUNDIALS_SPARSE} ${GRAINLAB_SUNDIALS_SPGMR} ${GRAINLAB_KLU_LIB})

@@ -7,3 +7,6 @@ grainlab_add_test(time_scale_tests SOURCES test_time_scales.cpp ../engine/engine
 grainlab_add_test(cell_flow_tests SOURCES test_cell_flow.cpp ../engine/engine_fixture.cpp
   LIBRARIES grainlab_mesh ${HDF5_C_LIBRARIES} TIMEOUT 600)
 target_include_directories(cell_flow_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+# The Darcy pore-pressure core of fluid/cvode_compressible (docs/fluid-darcy.md): Terzaghi,
+# the sealed limit, solid-carried fluid, the stiff regime, guards and checkpoints.
+grainlab_add_test(darcy_core_tests SOURCES test_darcy_core.cpp LIBRARIES grainlab_darcy_core TIMEOUT 300)
