@@ -201,7 +201,8 @@ TEST(DarcyCore, ConvergingSolidCarriesFluid) {
     const double M0 = core.fluid_mass();
     FluidCells out;
     core.advance(sc.m, sc.s, dt, out);
-    const double dp = sc.v * dt / h / o.C_f;  // lumped answer for a full flux in or out: 2273 Pa
+    // A full flux in or out: dm / m = v dt / h = 1e-6, dp = rho0 (dm / m) / C_f = 2273 Pa.
+    const double dp = o.rho0 * sc.v * dt / h / o.C_f;
     // Expected: the bottom layer loses a full flux (the wall carries none in), the two
     // layers around z = 4 mm gain half each (the face's mean solid velocity is v / 2).
     // Allowance 1e-5 relative: density change over the interval (C_f dp ~ 1e-6) and the
@@ -215,27 +216,29 @@ TEST(DarcyCore, ConvergingSolidCarriesFluid) {
     EXPECT_NEAR(core.masses()[0] - m0[0], -rho_af * sc.v * A * dt, 1e-5 * rho_af * sc.v * A * dt);
     EXPECT_NEAR(core.fluid_mass(), M0, 16 * kEps * M0);  // interior fluxes cancel pairwise
   }
-  // With diffusion (cell diffusion time h^2 / c_v ~ dt / 4): the pressure still peaks where
-  // the solid converges and dips where it leaves the wall; mass exact.
+  // With diffusion (cell diffusion time h^2 / c_v = dt): the pressure peaks where the solid
+  // converges and dips where it leaves the wall; the fluid flows out of the convergence
+  // zone, up into the still half, and lags behind the solid below it; mass exact.
   {
-    const double cv = 4 * h * h / dt, af = 0.4;
+    const double cv = h * h / dt, af = 0.4;
     const double B = af * o.rho0 / (cv * o.C_f);
     Converging sc(B, 1e-6);
     DarcyCore core(o);
     core.initialise(sc.m, sc.s, 0.0);
     const double M0 = core.fluid_mass();
     FluidCells out;
-    for (int i = 0; i < 3; ++i) core.advance(sc.m, sc.s, dt, out);
-    const double mid = 0.5 * (sc.layer_mean(out.p, 3) + sc.layer_mean(out.p, 4));
+    core.advance(sc.m, sc.s, dt, out);
+    const double mid = std::min(sc.layer_mean(out.p, 3), sc.layer_mean(out.p, 4));
     EXPECT_GT(mid, 0);
     EXPECT_LT(sc.layer_mean(out.p, 0), 0);
-    for (int kz = 0; kz < 8; ++kz)
+    for (int kz = 0; kz < 8; ++kz) {
       if (kz != 3 && kz != 4) {
         EXPECT_LT(sc.layer_mean(out.p, kz), mid) << "layer " << kz;
       }
+    }
     EXPECT_NEAR(core.fluid_mass(), M0, 16 * kEps * M0);
-    // the fluid flows down the gradient, away from the convergence zone: u_z < v_s in layer 3
-    EXPECT_LT(sc.layer_mean(out.u[2], 4), 0);
+    EXPECT_GT(sc.layer_mean(out.u[2], 4), 0);
+    EXPECT_LT(sc.layer_mean(out.u[2], 3), sc.v);
   }
 }
 
@@ -286,8 +289,8 @@ std::vector<double> stiff_run(Stiff& st, int intervals, std::vector<DarcyStats>*
 }  // namespace
 
 // d. Stiffness: CVODE steps thousands of explicit limits and stays accurate.
-TEST(DarcyCore, StiffIntervalFewSteps) {
-  for (const std::string solver : {"klu", "spgmr"}) {
+void stiff_interval(const std::string& solver) {
+  {
     Stiff st(solver);
     std::vector<DarcyStats> stats;
     double limit = 0;
@@ -295,23 +298,27 @@ TEST(DarcyCore, StiffIntervalFewSteps) {
     for (std::size_t i = 0; i < stats.size(); ++i) {
       const DarcyStats& x = stats[i];
       std::printf("[stiff %s] interval %zu: %.3f ms, steps %ld, order %d, last step %.3e s (%.0f x explicit "
-                  "limit %.3e s), next %.3e, rhs %ld, jac %ld, lsetups %ld, newton %ld, conv fails %ld, "
+                  "limit %.3e s), next %.3e s (%.0f x), rhs %ld, jac %ld, lsetups %ld, newton %ld, conv fails %ld, "
                   "err fails %ld, lin iters %ld\n",
                   solver.c_str(), i, 1e3 * x.seconds, x.steps, x.last_order, x.last_step, x.last_step / limit,
-                  limit, x.next_step, x.rhs_evals, x.jac_evals, x.lin_setups, x.nonlin_iters,
+                  limit, x.next_step, x.next_step / limit, x.rhs_evals, x.jac_evals, x.lin_setups, x.nonlin_iters,
                   x.nonlin_conv_fails, x.err_test_fails, x.lin_iters);
     }
     // The paper's numbers: h^2 / c_v ~ 1e-10 s, so the explicit limit is h^2 / (6 c_v) ~ 2e-11 s.
     EXPECT_NEAR(limit, 1e-6 / (6 * 0.39 * 1000 / (B_of(2.5e-9, 1.5e-3, 0.39) * 4.4e-7)), 1e-3 * limit);
-    // Warm intervals (started from the previous one's step): a handful of steps, the last
-    // one at least 10^3 explicit limits.
+    // Warm intervals (started from the previous one's step): a handful of steps. The last
+    // step is cut to land on the interval's end, so it is the step the error control chose
+    // for the next one (next_step) that shows the stiffness: at least 5e3 explicit limits;
+    // the cut last step still 100.
     for (std::size_t i = 1; i < stats.size(); ++i) {
       EXPECT_LE(stats[i].steps, 40) << solver << " interval " << i;
-      EXPECT_GT(stats[i].last_step / limit, 1e3) << solver << " interval " << i;
+      EXPECT_GT(stats[i].next_step / limit, 5e3) << solver << " interval " << i;
+      EXPECT_GT(stats[i].last_step / limit, 100) << solver << " interval " << i;
     }
-    // Against a run 10^4 times tighter: the default tolerances' error is about
+    // Against a run 10^4 times tighter (SPGMR for both: the reference only has to be
+    // accurate, and it is the cheaper one): the default tolerances' error is about
     // rtol |p| + atol, 1e-6 x 1e4 Pa + 1e-3 Pa; allow 100 times that for error growth.
-    Stiff tight(solver, 1e-10, 1e-7);
+    Stiff tight("spgmr", 1e-10, 1e-7);
     const std::vector<double> q = stiff_run(tight, 3, nullptr, nullptr);
     double err = 0, pmax = 0;
     for (std::size_t c = 0; c < p.size(); ++c) err = std::max(err, std::abs(p[c] - q[c])), pmax = std::max(pmax, std::abs(q[c]));
@@ -320,6 +327,8 @@ TEST(DarcyCore, StiffIntervalFewSteps) {
     EXPECT_GT(pmax, 1.0);  // the compression keeps a pressure to check against
   }
 }
+TEST(DarcyCore, StiffIntervalFewStepsKlu) { stiff_interval("klu"); }
+TEST(DarcyCore, StiffIntervalFewStepsSpgmr) { stiff_interval("spgmr"); }
 
 // e. Guards: bad solid input, and CVODE giving up, end in RunError naming the component.
 TEST(DarcyCore, GuardsThrowRunError) {

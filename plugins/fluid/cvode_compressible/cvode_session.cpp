@@ -12,6 +12,7 @@
 #include <cstdlib>
 
 #include "darcy_number.hpp"
+#include "nested_dissection.hpp"
 #include "grainlab/errors.hpp"
 
 namespace grainlab::fluid {
@@ -45,6 +46,15 @@ int psolve_cb(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype, re
 
 void error_cb(int, const char* module, const char* function, char* msg, void* u) {
   static_cast<DarcySession*>(u)->error_message(std::string(module) + "/" + function + ": " + msg);
+}
+
+// KLU's user ordering (Common.ordering = 3): the grid's nested dissection, whatever the matrix.
+SuiteSparse_long nd_order(SuiteSparse_long n, SuiteSparse_long*, SuiteSparse_long*, SuiteSparse_long* perm,
+                          klu_l_common* common) {
+  const auto& nd = *static_cast<const std::vector<std::int64_t>*>(common->user_data);
+  if (SuiteSparse_long(nd.size()) != n) return 0;  // KLU_INVALID
+  std::copy(nd.begin(), nd.end(), perm);
+  return 1;
 }
 
 std::string flag_name(int flag) {
@@ -92,6 +102,17 @@ DarcySession::DarcySession(const mesh::StructuredMesh& m, const DarcyOptions& o)
   if (klu_) {
     A_ = SUNSparseMatrix(n, n, sunindextype(sys_.pattern().nnz()), CSR_MAT, ctx_);
     ls_ = SUNLinSol_KLU(y_, A_, ctx_);
+    // The grid's nested dissection as KLU's ordering, on the whole matrix (no block
+    // triangular form: the stencil of a connected grid is irreducible). SUNDIALS' default
+    // COLAMD, and even AMD, fill the 3D stencil several times more.
+    if (ls_) {
+      nd_ = nested_dissection(m);
+      sun_klu_common* common = SUNLinSol_KLUGetCommon(ls_);
+      common->btf = 0;
+      common->ordering = 3;
+      common->user_order = nd_order;
+      common->user_data = &nd_;
+    }
   } else {
     ls_ = SUNLinSol_SPGMR(y_, SUN_PREC_LEFT, kMaxKrylov, ctx_);
     jac_.assign(sys_.pattern().nnz(), 0.0);

@@ -38,6 +38,7 @@ class DarcySession {
   const DarcyOptions& opt_;
   DarcySystem sys_;
   Ilu0 ilu_;
+  std::vector<std::int64_t> nd_;  // klu: the fill-reducing order (nested_dissection.hpp)
   std::vector<double> jac_;  // SPGMR: the Jacobian the preconditioner was last built from
   std::string messages_;     // CVODE's messages in this interval (never printed)
   bool klu_ = true, started_ = false;

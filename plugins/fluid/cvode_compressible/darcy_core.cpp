@@ -100,9 +100,15 @@ void DarcyCore::initialise(const mesh::StructuredMesh& m, const SolidCells& s, d
 }
 
 double DarcyCore::fluid_mass() const {
-  double M = 0;
-  for (double x : mass_) M += x;
-  return M;
+  // Neumaier's compensated sum: a plain sum's own rounding (up to n eps M) would hide
+  // whether the cell masses are conserved to round-off.
+  double M = 0, comp = 0;
+  for (double x : mass_) {
+    const double t = M + x;
+    comp += std::abs(M) >= std::abs(x) ? (M - t) + x : (x - t) + M;
+    M = t;
+  }
+  return M + comp;
 }
 
 void DarcyCore::advance(const mesh::StructuredMesh& m, const SolidCells& s, double dt, FluidCells& out) {
