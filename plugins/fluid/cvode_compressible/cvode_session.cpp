@@ -44,6 +44,11 @@ int psolve_cb(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype, re
   return 0;
 }
 
+int jtimes_cb(N_Vector v, N_Vector Jv, realtype, N_Vector, N_Vector, void* u, N_Vector) {
+  static_cast<DarcySession*>(u)->jac_times(NV_DATA_S(v), NV_DATA_S(Jv));
+  return 0;
+}
+
 void error_cb(int, const char* module, const char* function, char* msg, void* u) {
   static_cast<DarcySession*>(u)->error_message(std::string(module) + "/" + function + ": " + msg);
 }
@@ -143,6 +148,15 @@ int DarcySession::precond_setup(double t, const double* y, bool jok, int* jcur, 
   return ilu_.factor(sys_.pattern(), jac_, gamma) ? 0 : 1;  // 1: recoverable, CVODE retries
 }
 
+void DarcySession::jac_times(const double* v, double* Jv) const {
+  const CsrPattern& p = sys_.pattern();
+  for (std::size_t r = 0; r < p.n(); ++r) {
+    double s = 0;
+    for (auto q = p.row[r]; q < p.row[r + 1]; ++q) s += jac_[std::size_t(q)] * v[p.col[std::size_t(q)]];
+    Jv[r] = s;
+  }
+}
+
 void DarcySession::integrate(std::vector<double>& mass, double dt, double h0, DarcyStats& st) {
   auto check = [&](int flag, const char* what) {
     if (flag < 0) throw RunError(opt_.who + ": " + what + " failed: " + flag_name(flag) + " " + messages_);
@@ -160,7 +174,12 @@ void DarcySession::integrate(std::vector<double>& mass, double dt, double h0, Da
     if (klu_)
       check(CVodeSetJacFn(cvode_, jac_cb), "CVodeSetJacFn");
     else
+    {
       check(CVodeSetPreconditioner(cvode_, psetup_cb, psolve_cb), "CVodeSetPreconditioner");
+      // J v from the assembled Jacobian instead of a difference quotient (one RHS per Krylov
+      // iteration): the same Jacobian, as fresh as KLU's, that the preconditioner factors.
+      check(CVodeSetJacTimes(cvode_, nullptr, jtimes_cb), "CVodeSetJacTimes");
+    }
     started_ = true;
   } else {
     check(CVodeReInit(cvode_, 0.0, y_), "CVodeReInit");

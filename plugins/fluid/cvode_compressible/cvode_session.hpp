@@ -31,6 +31,7 @@ class DarcySession {
 
   // Callbacks (C linkage trampolines in cvode_session.cpp).
   int precond_setup(double t, const double* y, bool jok, int* jcur, double gamma);
+  void jac_times(const double* v, double* Jv) const;
   void precond_solve(const double* r, double* z) const { ilu_.solve(r, z); }
   void error_message(const std::string& m);
 
