@@ -219,10 +219,11 @@ TEST(DarcyCore, ConvergingSolidCarriesFluid) {
   // With diffusion (cell diffusion time h^2 / c_v = dt): the pressure peaks where the solid
   // converges and dips where it leaves the wall; the fluid flows out of the convergence
   // zone, up into the still half, and lags behind the solid below it; mass exact.
-  {
+  for (const std::string solver : {"klu", "spgmr"}) {
     const double cv = h * h / dt, af = 0.4;
     const double B = af * o.rho0 / (cv * o.C_f);
     Converging sc(B, 1e-6);
+    o.linear_solver = solver;
     DarcyCore core(o);
     core.initialise(sc.m, sc.s, 0.0);
     const double M0 = core.fluid_mass();
@@ -236,7 +237,12 @@ TEST(DarcyCore, ConvergingSolidCarriesFluid) {
         EXPECT_LT(sc.layer_mean(out.p, kz), mid) << "layer " << kz;
       }
     }
-    EXPECT_NEAR(core.fluid_mass(), M0, 16 * kEps * M0);
+    std::printf("[converging %s] mass error %.3e relative\n", solver.c_str(), core.fluid_mass() / M0 - 1);
+    // KLU solves each Newton system to round-off, so the masses' sum (a linear invariant of
+    // BDF) is kept to round-off. SPGMR stops at CVODE's linear tolerance, 0.05 x the
+    // Newton tolerance (0.1 of the error weight rtol |p| + atol ~ 1e-3 Pa): per Newton
+    // iteration ~5e-6 Pa x C_f / rho0 ~ 2e-15 relative; 1e-13 for the interval's ~20.
+    EXPECT_NEAR(core.fluid_mass(), M0, (solver == "klu" ? 16 * kEps : 1e-13) * M0);
     EXPECT_GT(sc.layer_mean(out.u[2], 4), 0);
     EXPECT_LT(sc.layer_mean(out.u[2], 3), sc.v);
   }

@@ -18,7 +18,10 @@
 namespace grainlab::fluid {
 namespace {
 
-constexpr int kMaxKrylov = 20;  // SPGMR's Krylov dimension (SUNDIALS' default 5 is short for 3D)
+// SPGMR's Krylov dimension: SUNDIALS' default. A Newton system that needs more is better
+// met with a fresh preconditioner (CVODE then refreshes it) than with more Gram-Schmidt
+// (16^3, paper regime: 5 costs 22 ms CPU per warm interval, 20 costs 28 ms).
+constexpr int kMaxKrylov = 5;
 
 int rhs_cb(realtype t, N_Vector y, N_Vector ydot, void* u) {
   return static_cast<DarcySession*>(u)->system().rhs(t, NV_DATA_S(y), NV_DATA_S(ydot));
