@@ -368,6 +368,7 @@ TEST(DarcyCore, GuardsThrowRunError) {
   DarcyOptions lu = o;
   lu.linear_solver = "lu";
   EXPECT_THROW(DarcyCore{lu}, InputError);
+  EXPECT_THROW(core.load(json{{"format", "darcy_core/0"}}), InputError);
 
   // CVODE out of steps: the first stiff interval (cold start) in 2 steps.
   Stiff st("klu");
@@ -421,11 +422,13 @@ TEST(DarcyCore, SaveLoadBitIdentical) {
     const json saved = cb.save();
     DarcyCore resumed(b.o);
     resumed.load(json::from_cbor(json::to_cbor(saved)));  // through a binary checkpoint
-    for (int i = 0; i < 3; ++i) a.move(), ca.advance(a.m, a.s, a.dt, oa), b.move(), resumed.advance(b.m, b.s, b.dt, ob);
-    ASSERT_EQ(ca.masses().size(), resumed.masses().size());
-    EXPECT_EQ(std::memcmp(ca.masses().data(), resumed.masses().data(), ca.masses().size() * sizeof(double)), 0)
+    DarcyCore moved = std::move(ca);  // the uninterrupted run goes on in a moved-to core
+    for (int i = 0; i < 3; ++i) a.move(), moved.advance(a.m, a.s, a.dt, oa), b.move(), resumed.advance(b.m, b.s, b.dt, ob);
+    ASSERT_EQ(moved.masses().size(), resumed.masses().size());
+    EXPECT_EQ(std::memcmp(moved.masses().data(), resumed.masses().data(), moved.masses().size() * sizeof(double)), 0)
         << solver;
     EXPECT_EQ(std::memcmp(oa.p.data(), ob.p.data(), oa.p.size() * sizeof(double)), 0) << solver;
-    EXPECT_EQ(ca.stats().steps, resumed.stats().steps) << solver;
+    EXPECT_EQ(moved.stats().steps, resumed.stats().steps) << solver;
+    EXPECT_GT(moved.stats().steps, 0);
   }
 }

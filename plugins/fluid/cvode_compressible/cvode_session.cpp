@@ -98,7 +98,7 @@ std::string fix_for(int flag, const DarcyOptions& o) {
 
 }  // namespace
 
-DarcySession::DarcySession(const mesh::StructuredMesh& m, const DarcyOptions& o) : opt_(o) {
+DarcySession::DarcySession(const mesh::StructuredMesh& m, const DarcyOptions& o) : opt_(o), shape_(m.n()) {
   klu_ = o.linear_solver == "klu";
   sys_.build_pattern(m);
   const auto n = sunindextype(m.cells());

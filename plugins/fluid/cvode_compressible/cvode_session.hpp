@@ -25,6 +25,7 @@ class DarcySession {
   DarcySession& operator=(const DarcySession&) = delete;
 
   DarcySystem& system() { return sys_; }
+  const mesh::Index3& shape() const { return shape_; }  // the mesh the pattern was built for
   // Integrates the masses over [0, dt] (set_interval done), starting with step h0 (0: CVODE
   // chooses). Throws RunError naming the CVODE flag when CVODE gives up.
   void integrate(std::vector<double>& mass, double dt, double h0, DarcyStats& st);
@@ -36,7 +37,8 @@ class DarcySession {
   void error_message(const std::string& m);
 
  private:
-  const DarcyOptions& opt_;
+  DarcyOptions opt_;  // a copy: the owning DarcyCore may move
+  mesh::Index3 shape_;
   DarcySystem sys_;
   Ilu0 ilu_;
   std::vector<std::int64_t> nd_;  // klu: the fill-reducing order (nested_dissection.hpp)

@@ -119,7 +119,7 @@ void DarcyCore::advance(const mesh::StructuredMesh& m, const SolidCells& s, doub
   if (!(dt > 0) || !std::isfinite(dt))
     throw RunError(opt_.who + ": coupling interval dt = " + number(dt) + " s must be > 0");
   check_solid(m, s, opt_.who);
-  if (!session_) session_ = std::make_unique<DarcySession>(m, opt_);
+  if (!session_ || session_->shape() != m.n()) session_ = std::make_unique<DarcySession>(m, opt_);
   DarcySystem& sys = session_->system();
   sys.set_interval(m, s, dt, opt_);
   session_->integrate(mass_, dt, h_next_, stats_);
@@ -202,6 +202,12 @@ void DarcyCore::load(const json& j) {
   mass_ = doubles(j, opt_.who, "mass");
   const auto h = doubles(j, opt_.who, "next_step");
   if (h.size() != 1) throw InputError(opt_.who + ": checkpoint 'next_step' must hold one double");
+  for (std::size_t c = 0; c < mass_.size(); ++c)
+    if (!(mass_[c] > 0) || !std::isfinite(mass_[c]))
+      throw InputError(opt_.who + ": checkpoint mass " + number(mass_[c]) + " kg in cell " + std::to_string(c) +
+                       " is not a positive number");
+  if (!(h[0] >= 0) || !std::isfinite(h[0]))
+    throw InputError(opt_.who + ": checkpoint next_step " + number(h[0]) + " s is not a step");
   h_next_ = h[0];
   session_.reset();  // rebuilt on the next advance, on that mesh
 }
