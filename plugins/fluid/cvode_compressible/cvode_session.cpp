@@ -174,10 +174,9 @@ void DarcySession::integrate(std::vector<double>& mass, double dt, double h0, Da
     check(CVodeSetMaxOrd(cvode_, opt_.max_order), "CVodeSetMaxOrd");
     check(CVodeSetMaxNumSteps(cvode_, opt_.max_steps), "CVodeSetMaxNumSteps");
     check(CVodeSetLinearSolver(cvode_, ls_, A_), "CVodeSetLinearSolver");
-    if (klu_)
+    if (klu_) {
       check(CVodeSetJacFn(cvode_, jac_cb), "CVodeSetJacFn");
-    else
-    {
+    } else {
       check(CVodeSetPreconditioner(cvode_, psetup_cb, psolve_cb), "CVodeSetPreconditioner");
       // J v from the assembled Jacobian instead of a difference quotient (one RHS per Krylov
       // iteration): the same Jacobian, as fresh as KLU's, that the preconditioner factors.

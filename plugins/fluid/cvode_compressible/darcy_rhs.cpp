@@ -41,6 +41,7 @@ void DarcySystem::set_interval(const mesh::StructuredMesh& m, const SolidCells& 
                                const DarcyOptions& o) {
   const std::size_t n = m.cells();
   dt_ = dt, rho0_ = o.rho0, C_f_ = o.C_f;
+  problem_.clear();  // a rejected state of an earlier interval says nothing of this one
   vf0_.resize(n), vf1_.resize(n);
   v0_ = m.old_volumes(), v1_ = m.volumes();
   std::vector<double> k(n);
