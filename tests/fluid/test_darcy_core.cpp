@@ -116,6 +116,50 @@ void terzaghi_convergence(const std::string& solver) {
 TEST(DarcyCore, TerzaghiSecondOrderKlu) { terzaghi_convergence("klu"); }
 TEST(DarcyCore, TerzaghiSecondOrderSpgmr) { terzaghi_convergence("spgmr"); }
 
+// Steady Darcy flow through two layers in series (k and k / 4, the interface on a face),
+// reservoirs at 1 kPa and 0 on the x faces: the two-point flux with harmonic face k is
+// exact for this piecewise-linear profile, so p, grad p, u and the walls' pressures are
+// checked against it.
+TEST(DarcyCore, SteadyLayeredFlowIsDarcysLaw) {
+  const int n = 16;
+  const double H = 1, af = 0.4, p_in = 1e3, k1 = 2.64e-13, k2 = k1 / 4;  // c_v = 1 and 1/4 m^2/s
+  DarcyOptions o;
+  o.faces[0][0] = {true, p_in};
+  o.faces[0][1] = {true, 0.0};
+  o.rtol = 1e-10, o.atol = 1e-9;
+  StructuredMesh m({n, 1, 1}, Box{{0, 0, 0}, {H, 0.1, 0.1}});
+  SolidCells s = uniform_solid(m.cells(), af, 0);
+  for (int i = 0; i < n; ++i) s.B[i] = B_of(i < n / 2 ? k1 : k2, o.mu, af);
+  DarcyCore core(o);
+  core.initialise(m, s, 0.0);
+  FluidCells out;
+  for (int i = 0; i < 4; ++i) core.advance(m, s, 10.0, out);  // 40 diffusion times of the slow layer
+  // Exact: q = p_in / (mu (H/2 / k1 + H/2 / k2)), p linear in each layer.
+  const double q = p_in / (o.mu * (0.5 * H / k1 + 0.5 * H / k2));
+  auto p_exact = [&](double x) {
+    return x < H / 2 ? p_in - o.mu * q * x / k1 : p_in - o.mu * q * (H / 2 / k1 + (x - H / 2) / k2);
+  };
+  // Allowance 1e-5 of p_in: the mass flux, not the volume flux, is uniform, and rho varies by
+  // C_f p_in = 4.4e-7 along the column; the time error after 40 diffusion times is nil.
+  double worst = 0;
+  for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(out.p[i] - p_exact(m.centres(0)[i])));
+  std::printf("[steady] max |p - p_exact| = %.3e Pa of %.0f Pa\n", worst, p_in);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(out.p[i], p_exact(m.centres(0)[i]), 1e-5 * p_in) << "cell " << i;
+    if (i == n / 2 - 1 || i == n / 2) continue;  // Gauss gradients straddle the kink
+    const double k = i < n / 2 ? k1 : k2;
+    const double g = -o.mu * q / k;
+    EXPECT_NEAR(out.gradp[0][i], g, 1e-5 * std::abs(g)) << "cell " << i;
+    EXPECT_NEAR(out.u[0][i], q / af, 1e-5 * q / af) << "cell " << i;  // u = v_s + q / a_f, v_s = 0
+    EXPECT_EQ(out.gradp[1][i], 0.0);
+  }
+  EXPECT_EQ(out.wall_p[0][0], p_in);
+  EXPECT_EQ(out.wall_p[0][1], 0.0);
+  double mean = 0;
+  for (int i = 0; i < n; ++i) mean += out.p[i] / n;
+  EXPECT_NEAR(out.wall_p[1][0], mean, 1e-12 * p_in);  // sealed: the cells' own pressures
+}
+
 // b. A sealed box compressed along z in 5 couplings (0.1 % volume strain in all), the
 // solid moving with the mesh (its volume per cell fixed): the lumped answer, uniformly.
 TEST(DarcyCore, SealedCompressionIsLumped) {
