@@ -192,6 +192,10 @@ void DarcySession::integrate(std::vector<double>& mass, double dt, double h0, Da
                   "SUNLinSol_KLUReInit");
   check(CVodeSetInitStep(cvode_, std::min(h0, dt)), "CVodeSetInitStep");
   check(CVodeSetStopTime(cvode_, dt), "CVodeSetStopTime");
+  // KLU: refactor only when gamma = h l0 has changed by 100 % (CVODE's default 30 %): a
+  // 16^3 refactorisation costs ~50 ms and Newton converges as fast on the older factors
+  // (5 setups instead of 8 per warm interval, same steps and iterations: 285 vs 420 ms).
+  if (klu_) check(CVodeSetDeltaGammaMaxLSetup(cvode_, 1.0), "CVodeSetDeltaGammaMaxLSetup");
 
   realtype t = 0;
   const int flag = CVode(cvode_, dt, y_, &t, CV_NORMAL);
