@@ -20,3 +20,6 @@ grainlab_add_test(piso_core_tests SOURCES test_piso_core.cpp LIBRARIES grainlab_
 grainlab_add_test(field_solver_tests SOURCES test_field_solvers.cpp ../engine/engine_fixture.cpp
   LIBRARIES ${HDF5_C_LIBRARIES} TIMEOUT 300)
 target_include_directories(field_solver_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+# The Darcy pore-pressure core of fluid/cvode_compressible (docs/fluid-darcy.md): Terzaghi,
+# the sealed limit, solid-carried fluid, the stiff regime, guards and checkpoints.
+grainlab_add_test(darcy_core_tests SOURCES test_darcy_core.cpp LIBRARIES grainlab_darcy_core TIMEOUT 300)
