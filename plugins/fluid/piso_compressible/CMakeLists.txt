@@ -8,3 +8,7 @@ target_include_directories(grainlab_piso_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(grainlab_piso_core PUBLIC grainlab_mesh grainlab_fluid_common grainlab_core
   Eigen3::Eigen)
 target_compile_options(grainlab_piso_core PRIVATE -Wall -Wextra -Wpedantic)
+
+# The plugin: the core on the grains through the field solvers' shared layer.
+grainlab_add_plugin(fluid/piso_compressible SOURCES piso_compressible.cpp
+  LIBRARIES grainlab_piso_core grainlab_fluid_field)
