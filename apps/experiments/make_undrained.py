@@ -125,8 +125,16 @@ def with_field_solver(doc, solver, cells):
     d = copy.deepcopy(doc)
     plugin, what = FIELD[solver]
     k = [c["id"] for c in d["components"]].index("pore")
+    params = {"cells": cells}
+    if solver == "piso":
+        # The walls feel the pore-volume mean: with each wall's own face pressure the stress
+        # servo chases the sealed liquid's acoustic sloshing and pumps it (docs/fluid-models.md,
+        # "Field solvers": sigma_3 scattered by 91 kPa about 160 kPa on the small scene).
+        params["wall_pressure"] = "mean"
+    if solver == "cvode" and cells[0] * cells[1] * cells[2] > 1000:
+        params["linear_solver"] = "spgmr"  # KLU's refactorisation is ~15x dearer at 16^3
     d["components"][k] = {"id": "pore", "plugin": plugin, "every": {"steps": 5},
-                          "params": {"cells": cells}, "uses": {"drag": "drag"}}
+                          "params": params, "uses": {"drag": "drag"}}
     d["components"].insert(k, {"id": "drag", "plugin": "drag/gidaspow"})
     d["experiment"] += "_" + solver
     d["description"] = d["description"].replace(

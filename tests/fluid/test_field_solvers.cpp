@@ -228,17 +228,22 @@ TEST(FieldSolvers, StatisticsPerCouplingAndResumeBetweenCouplings) {
   // The lattice settling in water, both solvers coupled every 5 steps (10 us):
   // /series/fluid_liquid has one row per coupling with
   // the solver's statistics; a run resumed at step 1003 (between two couplings) ends in
-  // exactly the uninterrupted run's state (positions, velocities, the fluid's cells).
+  // exactly the uninterrupted run's state (positions, velocities, the fluid's cells). The
+  // fluid's first stage follows one without it.
   for (const std::string plugin : {"fluid/piso_compressible", "fluid/cvode_compressible"}) {
     SCOPED_TRACE(plugin);
     const fs::path csv = fs::temp_directory_path() / ("grainlab_settling_r_" + std::to_string(::getpid()) + ".csv");
-    const json doc = lattice_settling(csv, plugin, 2000);
+    json doc = lattice_settling(csv, plugin, 2000);
+    // A stage without the fluid first: its end checkpoint saves the fluid before it has
+    // ever coupled.
+    doc["stages"].insert(doc["stages"].begin(), json{{"name", "rest"}, {"components", {"grain", "hertz"}},
+                                                     {"until", {{"steps", 10}}}});
     const fs::path a = fresh("whole"), b = fresh("resumed");
     run(doc, a, "", {1003});
     ASSERT_TRUE(fs::exists(a / "checkpoint_step1003.cbor"));
     run(doc, b, (a / "checkpoint_step1003.cbor").string());
-    const json ea = detail::read_checkpoint((a / "checkpoint_0_settle.cbor").string());
-    const json eb = detail::read_checkpoint((b / "checkpoint_0_settle.cbor").string());
+    const json ea = detail::read_checkpoint((a / "checkpoint_1_settle.cbor").string());
+    const json eb = detail::read_checkpoint((b / "checkpoint_1_settle.cbor").string());
     EXPECT_EQ(ea.at("particles"), eb.at("particles"));
     EXPECT_EQ(ea.at("components"), eb.at("components"));
     rt::File f((a / "results.h5").string());

@@ -64,6 +64,12 @@ std::vector<ParamDecl> field_fluid_params() {
         "\"none\": every face sealed (the undrained test)")
           .def("none").choices({"none", "x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"}),
       P("drained_pressure", ParamType::Number, "Pa", "the reservoir's excess pressure on the drained face").def(0.0),
+      P("wall_pressure", ParamType::String, "",
+        "what the walls (the servos' total stress) feel: \"faces\", each wall its boundary "
+        "cells' pressure; \"mean\", every wall the pore-volume mean (what fluid/lumped_undrained "
+        "gives: the walls then do not follow the field's acoustic sloshing, the grains still feel "
+        "its gradients; docs/fluid-models.md \"Field solvers\")")
+          .def("faces").choices({"faces", "mean"}),
       P("pressure_gradient_force", ParamType::Bool, "",
         "put -V grad p (Eq. 23) on the grains besides the drag").def(true),
       P("lumped_margin", ParamType::Number, "1",
@@ -81,6 +87,7 @@ void FieldFluid::setup(Setup& s) {
   mu_ = p.num("mu_f");
   u0_ = p.num("u0");
   gradp_ = p.flag("pressure_gradient_force");
+  walls_feel_mean_ = p.str("wall_pressure") == "mean";
   margin_ = p.num("lumped_margin");
   const auto n = p.nums("cells");
   n_ = {int(n[0]), int(n[1]), int(n[2])};
@@ -132,7 +139,8 @@ void FieldFluid::publish(SimState& s, const std::array<double, 3>& total) {
   mean_p_ = coupling_->pore_mean_pressure(cells_);
   porosity_ = coupling_->mean_fluid_fraction();
   wall_p_.assign(s.walls.size(), 0.0);
-  for (std::size_t k = 0; k < s.walls.size(); ++k) wall_p_[k] = FieldCoupling::wall_pressure(s.walls, k, cells_);
+  for (std::size_t k = 0; k < s.walls.size(); ++k)
+    wall_p_[k] = walls_feel_mean_ ? mean_p_ : FieldCoupling::wall_pressure(s.walls, k, cells_);
   s.metrics["u"] = mean_p_;
   s.metrics["pore_pressure_spread"] = FieldCoupling::pressure_spread(cells_);
   s.metrics["porosity"] = porosity_;
@@ -193,8 +201,8 @@ std::vector<std::string> FieldFluid::assess(const std::vector<TimeScale>& all) c
 
 json FieldFluid::save() const {
   json j = {{"initialised", initialised_}, {"couplings", couplings_}, {"mean_p", mean_p_},
-            {"porosity", porosity_}, {"coupling", coupling_->save()}, {"core", core_save()}};
-  if (initialised_) j["cells"] = cells_json(cells_);
+            {"porosity", porosity_}, {"coupling", coupling_->save()}};
+  if (initialised_) j["cells"] = cells_json(cells_), j["core"] = core_save();  // nothing before
   j["wall_p"] = binary_array(wall_p_);  // what the servos read until the next coupling
   return j;
 }
