@@ -76,7 +76,8 @@ TEST(FieldSolvers, SealedCompressionGivesTheLumpedPressure) {
   // (Eq. 18 is linear): dp = K_f dV / V_pores ~ 3.7 MPa here. Tolerances, from how each
   // conserves mass: CVODE with KLU exactly (the fluxes cancel in pairs and every Newton
   // correction is an exact linear solve): mass 1e-12, u 1e-9 of dp; with SPGMR to its Krylov
-  // residual (1e-4 of the Newton tolerance): mass 1e-9, u 1e-6; PISO to its pressure
+  // residual (SUNDIALS' default, 0.05 of the Newton tolerance): mass 1e-7, u 1e-4 (measured
+  // 1.7e-8 and 1.0e-5); PISO to its pressure
   // solve's residual (1e-10 per step): mass 1e-9, u 1e-6.
   const Compressed lumped = compress("fluid/lumped_undrained", json::object());
   const Compressed klu = compress("fluid/cvode_compressible", {{"cells", {3, 3, 3}}});
@@ -88,10 +89,10 @@ TEST(FieldSolvers, SealedCompressionGivesTheLumpedPressure) {
               spgmr.mass / spgmr.mass0 - 1, piso.mass / piso.mass0 - 1);
   EXPECT_GT(lumped.u, 3e6);
   EXPECT_NEAR(klu.u, lumped.u, 1e-9 * lumped.u);
-  EXPECT_NEAR(spgmr.u, lumped.u, 1e-6 * lumped.u);
+  EXPECT_NEAR(spgmr.u, lumped.u, 1e-4 * lumped.u);
   EXPECT_NEAR(piso.u, lumped.u, 1e-6 * lumped.u);
   EXPECT_NEAR(klu.mass, klu.mass0, 1e-12 * klu.mass0);
-  EXPECT_NEAR(spgmr.mass, spgmr.mass0, 1e-9 * spgmr.mass0);
+  EXPECT_NEAR(spgmr.mass, spgmr.mass0, 1e-7 * spgmr.mass0);
   EXPECT_NEAR(piso.mass, piso.mass0, 1e-9 * piso.mass0);
 }
 

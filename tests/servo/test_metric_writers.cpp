@@ -53,7 +53,11 @@ std::vector<std::string> shared_writes(const json& doc, const json& stage, const
         uses[it.key()] = owned.back().get();
       }
     }
-    owned.push_back(rig::make(plugin, node.value("params", json::object()), s, uses));
+    json params = node.value("params", json::object());
+    // A field solver's mesh sized for its own sample would have cells smaller than the rig's
+    // grains; which metrics it writes does not depend on the mesh.
+    if (params.contains("cells")) params["cells"] = {2, 2, 2};
+    owned.push_back(rig::make(plugin, params, s, uses));
     return owned.back().get();
   };
   for (const auto& c : doc.at("components")) {

@@ -22,8 +22,6 @@ namespace {
 // met with a fresh preconditioner (CVODE then refreshes it) than with more Gram-Schmidt
 // (16^3, paper regime: 5 costs 22 ms CPU per warm interval, 20 costs 28 ms).
 constexpr int kMaxKrylov = 5;
-// The Krylov tolerance as a fraction of the Newton tolerance (see CVodeSetEpsLin below).
-constexpr double kEpsLin = 1e-4;
 
 int rhs_cb(realtype t, N_Vector y, N_Vector ydot, void* u) {
   return static_cast<DarcySession*>(u)->system().rhs(t, NV_DATA_S(y), NV_DATA_S(ydot));
@@ -183,11 +181,10 @@ void DarcySession::integrate(std::vector<double>& mass, double dt, double h0, Da
       // J v from the assembled Jacobian instead of a difference quotient (one RHS per Krylov
       // iteration): the same Jacobian, as fresh as KLU's, that the preconditioner factors.
       check(CVodeSetJacTimes(cvode_, nullptr, jtimes_cb), "CVodeSetJacTimes");
-      // The Krylov solve's residual is fluid mass lost or gained: SUNDIALS' default (0.05 of
-      // the Newton tolerance) drifted the sealed mass by 1.7e-8 over a 0.1 % compression (a
-      // 38 Pa error in 3.7 MPa, tests/fluid/test_field_solvers.cpp); 1e-4 of it bounds the
-      // drift near round-off for about 1.3x the Krylov iterations.
-      check(CVodeSetEpsLin(cvode_, kEpsLin), "CVodeSetEpsLin");
+      // SUNDIALS' Krylov tolerance (0.05 of Newton's) is kept: its residual is fluid mass
+      // lost or gained (a sealed 0.1 % compression drifted by 1.7e-8 of the mass), but 1e-4
+      // of it needs more than the 5 Krylov vectors, fails Newton and cut the steps 10x
+      // (tests/fluid/test_field_solvers.cpp, SealedCompression...). KLU conserves exactly.
     }
     started_ = true;
   } else {
