@@ -110,16 +110,23 @@ std::unique_ptr<Component> make_component(const std::string& plugin, json params
   return c;
 }
 
-std::string run_quietly(json doc, const std::string& tag) {
+void run_into(json doc, const std::string& out, const std::string& resume,
+              std::vector<std::int64_t> checkpoint_at) {
   auto errors = validate_experiment(doc, registry());
   if (!errors.empty()) throw InputError(errors);
+  RunOptions o;
+  o.out_dir = out;
+  o.quiet = true;
+  o.resume = resume;
+  o.checkpoint_at_steps = std::move(checkpoint_at);
+  run_experiment(doc, registry(), o);
+}
+
+std::string run_quietly(json doc, const std::string& tag) {
   const auto out = std::filesystem::temp_directory_path() /
                    ("grainlab_" + tag + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);
-  RunOptions o;
-  o.out_dir = out.string();
-  o.quiet = true;
-  run_experiment(doc, registry(), o);
+  run_into(doc, out.string());
   return out.string();
 }
 

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 #include <random>
+#include <vector>
 
 #include "grainlab/dem_engine.hpp"
 #include "grainlab/registry.hpp"
@@ -30,6 +31,10 @@ Models make_models(SimState& s, bool rolling);
 std::unique_ptr<Component> make_component(const std::string& plugin, json params, SimState& s,
                                           std::map<std::string, Component*> uses = {});
 
+// Validates (an InputError listing the errors otherwise) and runs an experiment quietly
+// into `out`, resuming from `resume` when given, with mid-stage checkpoints at those steps.
+void run_into(json doc, const std::string& out, const std::string& resume = "",
+              std::vector<std::int64_t> checkpoint_at = {});
 // Validates (expecting no errors) and runs an experiment quietly into a fresh temporary
 // folder named after `tag`; returns the folder.
 std::string run_quietly(json doc, const std::string& tag);

@@ -2,6 +2,8 @@
 // pore-pressure equation on the moving mesh, with SolidCells built by hand (no particles).
 #include <gtest/gtest.h>
 
+#include "terzaghi.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -37,24 +39,8 @@ double pore_volume(const StructuredMesh& m, const SolidCells& s) {
   return v;
 }
 
-// Terzaghi (1943): excess pressure in a layer of drainage length H, drained at z = 0 and
-// sealed at z = H, uniform p0 at t = 0, T = c_v t / H^2.
-double terzaghi_p(double z_over_H, double T) {
-  double p = 0;
-  for (int m = 0; m < 400; ++m) {
-    const double M = std::numbers::pi * (2 * m + 1) / 2;
-    p += 2 / M * std::sin(M * z_over_H) * std::exp(-M * M * T);
-  }
-  return p;
-}
-double terzaghi_U(double T) {  // degree of consolidation, 1 - mean p / p0
-  double s = 0;
-  for (int m = 0; m < 400; ++m) {
-    const double M = std::numbers::pi * (2 * m + 1) / 2;
-    s += 2 / (M * M) * std::exp(-M * M * T);
-  }
-  return 1 - s;
-}
+using test::terzaghi_p;  // terzaghi.hpp
+using test::terzaghi_U;
 
 struct TerzaghiErrors {
   double p = 0, U = 0;  // max over the time factors of the max-norm error / p0 and |U - U_exact|

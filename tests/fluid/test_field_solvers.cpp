@@ -156,15 +156,9 @@ fs::path fresh(const std::string& tag) {
   return p;
 }
 
-void run(json doc, const fs::path& out, const std::string& resume = "", std::vector<std::int64_t> at = {}) {
-  auto errors = validate_experiment(doc, test::registry());
-  ASSERT_TRUE(errors.empty()) << InputError::join(errors);
-  RunOptions o;
-  o.out_dir = out.string();
-  o.quiet = true;
-  o.resume = resume;
-  o.checkpoint_at_steps = std::move(at);
-  run_experiment(doc, test::registry(), o);
+void run(const json& doc, const fs::path& out, const std::string& resume = "",
+         std::vector<std::int64_t> at = {}) {
+  test::run_into(doc, out.string(), resume, std::move(at));
 }
 
 // The drag law's slip w at which its drag V_p beta(a_f, d, w) / (1 - a_f) w carries

@@ -4,6 +4,8 @@
 // guards and save/load.
 #include <gtest/gtest.h>
 
+#include "terzaghi.hpp"
+
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -309,22 +311,8 @@ TEST(PisoCore, ColumnSqueezedThroughItsMovingDrainedFaceGivesTheParabolicPressur
 // One-dimensional, drained at the top (zeta = 0 is the drained face, zeta = H the sealed
 // base): p / p0 = sum_m 2 / M sin(M zeta / H) exp(-M^2 T), M = pi (2 m + 1) / 2, T = c_v t / H^2;
 // U = 1 - sum_m 2 / M^2 exp(-M^2 T).
-double terzaghi_p(double zeta_over_H, double T) {
-  double s = 0;
-  for (int k = 0; k < 400; ++k) {
-    const double M = std::numbers::pi * (2 * k + 1) / 2;
-    s += 2 / M * std::sin(M * zeta_over_H) * std::exp(-M * M * T);
-  }
-  return s;
-}
-double terzaghi_U(double T) {
-  double s = 0;
-  for (int k = 0; k < 400; ++k) {
-    const double M = std::numbers::pi * (2 * k + 1) / 2;
-    s += 2 / (M * M) * std::exp(-M * M * T);
-  }
-  return 1 - s;
-}
+using test::terzaghi_p;  // terzaghi.hpp
+using test::terzaghi_U;
 
 struct TerzaghiError {
   double p = 0, U = 0;
