@@ -251,11 +251,13 @@ TEST(FieldSolvers, StatisticsPerCouplingAndResumeBetweenCouplings) {
   }
 }
 
-TEST(FieldSolvers, CouplingPastTheAcousticLimitStops) {
-  // PISO at its default acoustic Courant limit (1) and a coupling interval of 10 us over
-  // 2.5 mm cells (Courant 6): the run stops at the first coupling with the fix.
+TEST(FieldSolvers, CouplingPastTheAcousticLimitStopsPisoNotTheDarcySolver) {
+  // The lattice in water coupled every 10 us over 2 mm cells: acoustic Courant number 7.5.
+  // PISO at its default limit (1) stops at the first coupling with the fix; the Darcy
+  // solver has no acoustic limit (it neglects the fluid's inertia) and runs, its CVODE
+  // steps far above the explicit diffusion limit.
   const fs::path csv = fs::temp_directory_path() / ("grainlab_settling_g_" + std::to_string(::getpid()) + ".csv");
-  json doc = settling(csv, "fluid/piso_compressible", 100);
+  json doc = lattice_settling(csv, "fluid/piso_compressible", 200);
   doc["components"][3]["params"].erase("max_acoustic_courant");
   const fs::path out = fresh("guard");
   try {
@@ -266,6 +268,16 @@ TEST(FieldSolvers, CouplingPastTheAcousticLimitStops) {
     EXPECT_NE(m.find("/components/3/every"), std::string::npos) << m;
     EXPECT_NE(m.find("couple more often"), std::string::npos) << m;
   }
+  fs::remove_all(out);
+  run(lattice_settling(csv, "fluid/cvode_compressible", 200), out);
+  rt::File f((out / "results.h5").string());
+  const auto h = rt::read<double>(f.id, "/series/fluid_liquid/last_step");
+  const auto lim = rt::read<double>(f.id, "/series/fluid_liquid/explicit_limit");
+  ASSERT_GT(h.size(), 2u);
+  std::printf("  cvode: last step %.3e s, explicit limit %.3e s, acoustic cell time %.3e s\n", h.back(), lim.back(),
+              0.002 / 1507.56);
+  EXPECT_GT(h.back(), 100 * lim.back());
+  EXPECT_GT(h.back(), 0.002 / 1507.56);  // and longer than sound takes across a cell
   fs::remove(csv);
   fs::remove_all(out);
 }
