@@ -196,6 +196,50 @@ TEST(DarcyCore, SealedCompressionIsLumped) {
   EXPECT_GT(out.p[0], 5e6);  // 0.1 % of the volume, all from the pores: dV_p / V_p / C_f = 5.7 MPa
 }
 
+TEST(DarcyCore, AffineSolidUnderTransverseStrainDrivesNoFlow) {
+  // The true triaxial's deformation: z compressed, x extended, the solid moving with the
+  // mesh (affine). No fluid crosses a face relative to the solid, so every cell keeps its
+  // lumped pressure whatever the permeability; here k is tiny (1e-18 m^2), so a spurious
+  // face flux would stay as a spread instead of evening out. With the face area of the
+  // interval's end in (v_s . A) the spread was dx dA / 2 per face: the mean area over the
+  // move (the swept volume's) removes it. Tolerance: as the sealed test's, 64 eps K_f.
+  const double L = 8e-3, af0 = 0.4, k = 1e-18;
+  DarcyOptions o;
+  o.who = "/components/affine";
+  StructuredMesh m({4, 4, 4}, Box{{0, 0, 0}, {L, L, L}});
+  SolidCells s = uniform_solid(m.cells(), af0, B_of(k, o.mu, af0));
+  std::vector<double> Vs(m.cells());
+  for (std::size_t c = 0; c < m.cells(); ++c) Vs[c] = (1 - af0) * m.volumes()[c];
+  DarcyCore core(o);
+  core.initialise(m, s, 0.0);
+  const double M0 = core.fluid_mass();
+  FluidCells out;
+  const double dt = 1e-4;
+  Box box = m.box();
+  double spread = 0, mean = 0;
+  for (int step = 0; step < 5; ++step) {
+    const std::vector<double> xc_old = m.centres(0), zc_old = m.centres(2);
+    box.hi[2] -= 2e-3 * L;  // 0.2 % per coupling on z, 0.1 % out on x
+    box.hi[0] += 1e-3 * L;
+    m.move_to(box);
+    s.af_old = s.af;
+    for (std::size_t c = 0; c < m.cells(); ++c) {
+      s.af[c] = 1 - Vs[c] / m.volumes()[c];
+      const auto ijk = m.ijk(c);
+      s.vs[0][c] = (m.centres(0)[ijk[0]] - xc_old[ijk[0]]) / dt;
+      s.vs[2][c] = (m.centres(2)[ijk[2]] - zc_old[ijk[2]]) / dt;
+    }
+    core.advance(m, s, dt, out);
+    const double Vp = pore_volume(m, s);
+    mean = 0, spread = 0;
+    for (std::size_t c = 0; c < m.cells(); ++c) mean += out.p[c] * s.af[c] * m.volumes()[c] / Vp;
+    for (std::size_t c = 0; c < m.cells(); ++c) spread = std::max(spread, std::abs(out.p[c] - mean));
+    EXPECT_NEAR(mean, (M0 / Vp - o.rho0) / o.C_f, 64 * kEps * o.rho0 / o.C_f) << "coupling " << step;
+    EXPECT_LT(spread, 64 * kEps * o.rho0 / o.C_f) << "coupling " << step;
+  }
+  std::printf("[affine] p = %.6f Pa, spread %.3e Pa\n", mean, spread);
+}
+
 namespace {
 // 4 x 4 x 8 cells, sealed, the mesh still; the solid in the lower half (k < 4) moves up at v.
 struct Converging {

@@ -63,6 +63,7 @@ StructuredMesh::StructuredMesh(const Index3& n, const Box& box, const std::strin
   }
   build_geometry();
   old_volume_ = volume_;
+  mean_area_ = area_;  // no move yet
 }
 
 StructuredMesh StructuredMesh::between_walls(const Index3& n, const Walls& w, const std::string& who) {
@@ -123,7 +124,9 @@ void StructuredMesh::move_to(const Box& box) {
           const double dx = nodes_[a][ijk[a]] - old[a][ijk[a]];
           const double hp = h0(p, ijk[p]), hq = h0(q, ijk[q]);
           const double dp = h1(p, ijk[p]) - hp, dq = h1(q, ijk[q]) - hq;
-          swept_[a][face_index(a, i, j, k)] = dx * (hp * hq + 0.5 * (hp * dq + dp * hq) + dp * dq / 3);
+          const double mean = hp * hq + 0.5 * (hp * dq + dp * hq) + dp * dq / 3;
+          mean_area_[a][face_index(a, i, j, k)] = mean;
+          swept_[a][face_index(a, i, j, k)] = dx * mean;
         }
   }
 }

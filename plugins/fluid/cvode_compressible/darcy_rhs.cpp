@@ -67,7 +67,10 @@ void DarcySystem::set_interval(const mesh::StructuredMesh& m, const SolidCells& 
         const std::size_t f = fidx(i + 1), N = c + stride[a];
         const double A = m.face_areas(a)[f];
         const double kf = 2 * k[c] * k[N] / (k[c] + k[N]);  // harmonic mean
-        const double vsA = 0.5 * (s.vs[a][c] + s.vs[a][N]) * A;
+        // The solid's volume flux with the face's area averaged over the move, the area of
+        // its swept volume: a solid moving with the mesh then crosses no face, whatever the
+        // transverse strain (with the end area it did, by dx dA / 2).
+        const double vsA = 0.5 * (s.vs[a][c] + s.vs[a][N]) * m.mean_face_areas(a)[f];
         faces_.push_back({c, N, kf * A / (o.mu * (x[i + 1] - x[i])), vsA - m.swept(a)[f] / dt,
                           pat_.at(c, c), pat_.at(c, N), pat_.at(N, c), pat_.at(N, N)});
       }

@@ -68,6 +68,11 @@ class StructuredMesh {
   std::size_t face_index(int axis, int i, int j, int k) const;
   const std::vector<double>& face_areas(int axis) const { return area_[axis]; }
   const std::vector<double>& swept(int axis) const { return swept_[axis]; }
+  // Each face's area averaged over the last move (its sides change linearly in time): the
+  // area with which a velocity at the face makes the swept volume, swept = dx * mean area
+  // (equal to face_areas before any move). A flux v . A over the move uses it so that a
+  // solid moving with the mesh crosses no face.
+  const std::vector<double>& mean_face_areas(int axis) const { return mean_area_[axis]; }
 
   // Cell containing point p: the cell whose nodes bracket it, [node_i, node_i+1) (the last
   // cell also takes its upper face). Points outside the box are clamped to the nearest
@@ -83,7 +88,7 @@ class StructuredMesh {
   std::string who_;
   Index3 n_;
   Box box_;
-  std::array<std::vector<double>, 3> nodes_, centres_, area_, swept_;
+  std::array<std::vector<double>, 3> nodes_, centres_, area_, swept_, mean_area_;
   std::vector<double> volume_, old_volume_;
 };
 
