@@ -10,7 +10,7 @@ target_include_directories(cell_flow_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS}
 # The particle side the field solvers share (field_coupling.hpp): momentum balance between
 # the grains' drag and the fluid's cells, the gradient force, checkpoints, the cell guard.
 grainlab_add_test(field_coupling_tests SOURCES test_field_coupling.cpp ../engine/engine_fixture.cpp
-  LIBRARIES grainlab_fluid_field)
+  LIBRARIES grainlab_fluid_field OpenMP::OpenMP_CXX)
 # grainlab_piso_core (docs/fluid-piso.md): the PISO solver of Eqs. 16-18 on the moving mesh
 # against exact answers (acoustic speed, sealed compression, Darcy, Terzaghi), its guards,
 # save/load and the cost of a 16^3 step.

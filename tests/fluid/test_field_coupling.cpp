@@ -4,7 +4,10 @@
 // gradient pushes the solids by -grad p over their volume (Eq. 23).
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
+#include <tuple>
 
 #include "../engine/engine_fixture.hpp"
 #include "grainlab/errors.hpp"
@@ -117,4 +120,24 @@ TEST(FieldCoupling, CellsSmallerThanTheGrainsAreRefusedWithTheFix) {
     EXPECT_NE(m.find("/components/3/params/cells"), std::string::npos) << m;
     EXPECT_NE(m.find("fewer, larger cells"), std::string::npos) << m;
   }
+}
+
+TEST(FieldCoupling, OneAndTwoThreadsGiveTheSameBits) {
+  // Every loop writes its own piece, cell or grain from a fixed-order sum, and the total
+  // force is summed in particle order afterwards: the thread count changes no bit.
+  auto once = [](int threads) {
+    omp_set_num_threads(threads);
+    Scene sc;
+    fluid::FieldCoupling fc({5, 5, 5}, "/components/3");
+    fc.gather(sc.s, sc.law(), 1000, 1.5e-3, nullptr);
+    const auto total = fc.apply(sc.s, uniform(fc.mesh().cells(), {0.01, -0.02, 0.03}, {1e4, 2e4, -3e4}), true);
+    const auto& ext = *sc.s.particles.find_field(kExternalForce);
+    return std::make_tuple(fc.solid().B, fc.solid().S[2], ext.columns[2], total);
+  };
+  const auto one = once(1), two = once(2);
+  omp_set_num_threads(1);
+  EXPECT_EQ(std::get<0>(one), std::get<0>(two));
+  EXPECT_EQ(std::get<1>(one), std::get<1>(two));
+  EXPECT_EQ(std::get<2>(one), std::get<2>(two));
+  EXPECT_EQ(std::get<3>(one), std::get<3>(two));
 }

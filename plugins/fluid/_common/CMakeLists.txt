@@ -12,4 +12,4 @@ target_link_libraries(grainlab_fluid_common INTERFACE grainlab_drag_common grain
 # Static and position-independent: linked into each field solver plugin.
 add_library(grainlab_fluid_field STATIC src/field_coupling.cpp src/field_fluid.cpp)
 set_target_properties(grainlab_fluid_field PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(grainlab_fluid_field PUBLIC grainlab_fluid_common grainlab_mesh)
+target_link_libraries(grainlab_fluid_field PUBLIC grainlab_fluid_common grainlab_mesh PRIVATE OpenMP::OpenMP_CXX)

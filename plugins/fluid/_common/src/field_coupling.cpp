@@ -57,7 +57,12 @@ const SolidCells& FieldCoupling::gather(SimState& s, const DragLaw& drag, double
   const std::size_t ne = table_.cell.size();
   e_af_.resize(ne), e_d_.resize(ne), e_slip_.resize(ne), e_beta_.resize(ne), e_k_.resize(ne);
   const CellVector& u = u_f && (*u_f)[0].size() == nc ? *u_f : solid_.vs;
-  for (std::size_t p = 0; p < np; ++p)
+  // Every loop below writes its own item (piece, cell, grain) from a fixed-order sum:
+  // the threads change no bit.
+  const std::ptrdiff_t npi = std::ptrdiff_t(np), nci = std::ptrdiff_t(nc), nei = std::ptrdiff_t(ne);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pi = 0; pi < npi; ++pi) {
+    const std::size_t p = std::size_t(pi);
     for (std::size_t e = table_.first[p]; e < table_.first[p + 1]; ++e) {
       const std::size_t c = table_.cell[e];
       const double sx = u[0][c] - P.vx[p], sy = u[1][c] - P.vy[p], sz = u[2][c] - P.vz[p];
@@ -65,8 +70,11 @@ const SolidCells& FieldCoupling::gather(SimState& s, const DragLaw& drag, double
       e_d_[e] = 2 * P.radius[p];
       e_slip_[e] = std::sqrt(sx * sx + sy * sy + sz * sz);
     }
+  }
   drag.beta(DragInput{e_af_, e_d_, e_slip_, rho_f, mu_f}, e_beta_);
-  for (std::size_t e = 0; e < ne; ++e) {
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ei = 0; ei < nei; ++ei) {
+    const std::size_t e = std::size_t(ei);
     const double v = table_.volume[e];
     e_k_[e] = v > 0 ? v * e_beta_[e] / ap_[table_.cell[e]] : 0.0;
   }
@@ -74,7 +82,9 @@ const SolidCells& FieldCoupling::gather(SimState& s, const DragLaw& drag, double
   solid_.B.resize(nc);
   for (int d = 0; d < 3; ++d) solid_.S[d].resize(nc);
   const auto& V = m.volumes();
-  for (std::size_t c = 0; c < nc; ++c) {
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ci = 0; ci < nci; ++ci) {
+    const std::size_t c = std::size_t(ci);
     double b = 0, sx = 0, sy = 0, sz = 0;
     for (std::size_t q = table_.cell_first[c]; q < table_.cell_first[c + 1]; ++q) {
       const std::size_t e = table_.by_cell[q], p = table_.owner[e];
@@ -85,8 +95,10 @@ const SolidCells& FieldCoupling::gather(SimState& s, const DragLaw& drag, double
     solid_.S[0][c] = sx / V[c], solid_.S[1][c] = sy / V[c], solid_.S[2][c] = sz / V[c];
   }
   coef_.assign(np, 0.0);
-  for (std::size_t p = 0; p < np; ++p)
-    for (std::size_t e = table_.first[p]; e < table_.first[p + 1]; ++e) coef_[p] += e_k_[e];
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pi = 0; pi < npi; ++pi)
+    for (std::size_t e = table_.first[std::size_t(pi)]; e < table_.first[std::size_t(pi) + 1]; ++e)
+      coef_[std::size_t(pi)] += e_k_[e];
   return solid_;
 }
 
@@ -96,7 +108,10 @@ std::array<double, 3> FieldCoupling::apply(SimState& s, const FluidCells& f, boo
   ParticleField& ext = P.field(kExternalForce, 3);
   double *FX = ext.columns[0].data(), *FY = ext.columns[1].data(), *FZ = ext.columns[2].data();
   std::array<double, 3> total{0, 0, 0};
-  for (std::size_t p = 0; p < np; ++p) {
+  const std::ptrdiff_t npi = std::ptrdiff_t(np);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pi = 0; pi < npi; ++pi) {
+    const std::size_t p = std::size_t(pi);
     double F[3] = {0, 0, 0};
     for (std::size_t e = table_.first[p]; e < table_.first[p + 1]; ++e) {
       const std::size_t c = table_.cell[e];
@@ -109,12 +124,14 @@ std::array<double, 3> FieldCoupling::apply(SimState& s, const FluidCells& f, boo
         F[0] -= v * f.gradp[0][c], F[1] -= v * f.gradp[1][c], F[2] -= v * f.gradp[2][c];
       }
     }
-    if (!std::isfinite(F[0]) || !std::isfinite(F[1]) || !std::isfinite(F[2]))
+    FX[p] = F[0], FY[p] = F[1], FZ[p] = F[2];
+  }
+  for (std::size_t p = 0; p < np; ++p) {  // in particle order: the same sum for any thread count
+    if (!std::isfinite(FX[p]) || !std::isfinite(FY[p]) || !std::isfinite(FZ[p]))
       throw RunError(who_ + ": non-finite fluid force on particle " + std::to_string(p) + " at step " +
                      std::to_string(s.step) + "; the fluid solution diverged (see its statistics in "
                      "/series/fluid_<id>)");
-    FX[p] = F[0], FY[p] = F[1], FZ[p] = F[2];
-    for (int d = 0; d < 3; ++d) total[d] += F[d];
+    total[0] += FX[p], total[1] += FY[p], total[2] += FZ[p];
   }
   return total;
 }
