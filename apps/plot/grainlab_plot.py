@@ -15,6 +15,9 @@ Writes whatever the files hold (a plot whose groups no file has is skipped with 
   strong_weak.png          principal fabric of strong/weak networks (Fig. 20)
   force_chains_<run>.png   strong network of the last snapshot in two planes (Fig. 19)
   hist_<run>_<state>.png   3D polar surfaces r = value of /histograms/<state> (Figs. 14-16)
+  fluid.png                a field solver per coupling (/series/fluid_<id>): pore pressure u
+                           and its spread over the cells, the solver's work (PISO pressure
+                           iterations or CVODE steps) and the fluid's wall time a coupling
   summary.json             per file: peak q, max phi', mean b, ... (the numbers plotted)
 
 Macro curves show the last stage (the shear) when the series has several stages
@@ -484,6 +487,43 @@ def plot_histograms(runs, labels, out, written, notes):
             _save(fig, out, f"hist_{_slug(labels[i])}_{_slug(state)}.png", written)
 
 
+def fluid_group(run):
+    """The first /series/fluid_<id> of a run (a field solver's per-coupling row), or None."""
+    for g in sorted(run.series):
+        if g.startswith("fluid_") and "time" in run.series[g] and "u" in run.series[g]:
+            return g
+    return None
+
+
+def plot_fluid(runs, labels, out, written, notes):
+    idx = [i for i, r in enumerate(runs) if fluid_group(r)]
+    if not idx:
+        return notes.append("fluid.png: no file has a /series/fluid_<id> (a field solver's)")
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(7, 10), sharex=True)
+    for i in idx:
+        g = runs[i].series[fluid_group(runs[i])]
+        t, c = 1e3 * g["time"], f"C{i % 10}"
+        a1.plot(t, g["u"] / 1e3, color=c, label=f"{labels[i]}: u (pore-volume mean)")
+        if "pore_pressure_spread" in g:
+            a1.plot(t, g["pore_pressure_spread"] / 1e3, color=c, ls=":", label=f"{labels[i]}: spread (max - min)")
+        if "pressure_iterations_1" in g:
+            a2.plot(t, g["pressure_iterations_1"], color=c, lw=0.6, label=f"{labels[i]}: PISO pressure iterations, corrector 1")
+        if "steps" in g:
+            a2.plot(t, g["steps"], color=c, lw=0.6, label=f"{labels[i]}: CVODE steps")
+        if all(k in g for k in ("wall_gather", "wall_solve", "wall_apply")):
+            a3.plot(t, 1e3 * (g["wall_gather"] + g["wall_solve"] + g["wall_apply"]), color=c, lw=0.6,
+                    label=f"{labels[i]}: fluid wall time")
+    a1.set_ylabel("pore pressure (kPa)")
+    a2.set_ylabel("solver work per coupling")
+    a3.set_ylabel("wall time per coupling (ms)")
+    a3.set_xlabel("time (ms)")
+    for a in (a1, a2, a3):
+        a.grid(alpha=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=7)
+    _save(fig, out, "fluid.png", written)
+
+
 def _slug(s):
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", str(s)).strip("_") or "run"
 
@@ -525,6 +565,7 @@ def main(argv=None):
     plot_strong_weak(runs, labels, a.out, written, notes)
     plot_histograms(runs, labels, a.out, written, notes)
     plot_force_chains(runs, labels, a.out, written, notes)
+    plot_fluid(runs, labels, a.out, written, notes)
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump(summaries, f, indent=2)
     for n in notes:

@@ -148,6 +148,10 @@ int main(int argc, char** argv) {
     rec.row("strong_weak", {{"axial_strain", ea}, {"R_s_1", 0.33 + 0.1 * x / (1 + x)},
                             {"R_s_2", 0.33}, {"R_s_3", 0.34 - 0.1 * x / (1 + x)},
                             {"R_w_1", 0.333}, {"R_w_2", 0.333}, {"R_w_3", 0.334}});
+    // A field solver's row per coupling (docs/results.md, fluid_<id>), here one per record.
+    rec.row("fluid_pore", {{"step", double(k)}, {"time", 0.01 + 1e-3 * k}, {"steps", 8.0 + k % 3},
+                           {"u", u}, {"pore_pressure_spread", 50.0}, {"fluid_mass", 1e-4},
+                           {"wall_gather", 1e-3}, {"wall_solve", 2e-3}, {"wall_apply", 1e-4}});
   }
   if (!macro_only) {
     rec.array("/histograms/initial/normals", peanut(1 / (4 * std::numbers::pi), 0.0), {18, 36});

@@ -64,7 +64,7 @@ rc, so, se = plot([files["b0"], files["b05"]], out)
 check(rc == 0, f"plot exited {rc}: {se}")
 expected = ["q_volumetric_strain.png", "sin_phi.png", "phi_max_vs_b.png", "I_uf.png", "p_u.png",
             "stress_path.png",
-            "fabric_ad.png", "sff.png", "strong_weak.png"]
+            "fabric_ad.png", "sff.png", "strong_weak.png", "fluid.png"]
 # same experiment name twice: labels get the folder appended
 expected += [f"hist_triax_{d}_{s}.png" for d in ("b0", "b05") for s in ("initial", "peak")]
 for name in expected:
@@ -103,7 +103,7 @@ rc, so, se = plot([files["macro_only"]], out2, "--labels", "only")
 check(rc == 0, f"macro-only plot exited {rc}: {se}")
 for name in ("q_volumetric_strain.png", "sin_phi.png", "phi_max_vs_b.png", "I_uf.png"):
     check(png_ok(os.path.join(out2, name)), f"macro-only {name} missing")
-for name in ("fabric_ad.png", "sff.png", "strong_weak.png"):
+for name in ("fabric_ad.png", "sff.png", "strong_weak.png", "fluid.png"):
     check(not os.path.exists(os.path.join(out2, name)), f"macro-only wrote {name}")
     check(f"skipped {name}" in so, f"no skip note for {name}: {so}")
 check("skipped hist_" in so, "no skip note for histograms")
