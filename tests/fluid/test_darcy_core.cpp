@@ -146,98 +146,98 @@ TEST(DarcyCore, SteadyLayeredFlowIsDarcysLaw) {
   EXPECT_NEAR(out.wall_p[1][0], mean, 1e-12 * p_in);  // sealed: the cells' own pressures
 }
 
-// b. A sealed box compressed along z in 5 couplings (0.1 % volume strain in all), the
-// solid moving with the mesh (its volume per cell fixed): the lumped answer, uniformly.
-TEST(DarcyCore, SealedCompressionIsLumped) {
-  const double L = 8e-3, af0 = 0.4, k = 1e-11;
+namespace {
+
+// A sealed cube of side L on n^3 cells whose solid moves with the mesh (affine: its volume
+// per cell fixed, the cells' mean velocity the mesh's at their centres), the box moved by
+// `move` before each of `couplings` intervals of 1e-4 s. Per interval: the pore-volume mean
+// pressure, the lumped answer (M / V_p - rho0) / C_f, the largest |p - mean|, the mass.
+struct AffineStep {
+  double mean = 0, lumped = 0, spread = 0, mass = 0, mass0 = 0;
+  FluidCells out;
+};
+template <class Move>
+std::vector<AffineStep> affine_box(int n, double k, int couplings, Move&& move) {
+  const double L = 8e-3, af0 = 0.4, dt = 1e-4;
   DarcyOptions o;
   o.who = "/components/sealed";
-  StructuredMesh m({8, 8, 8}, Box{{0, 0, 0}, {L, L, L}});
+  StructuredMesh m({n, n, n}, Box{{0, 0, 0}, {L, L, L}});
   SolidCells s = uniform_solid(m.cells(), af0, B_of(k, o.mu, af0));
   std::vector<double> Vs(m.cells());
   for (std::size_t c = 0; c < m.cells(); ++c) Vs[c] = (1 - af0) * m.volumes()[c];
   DarcyCore core(o);
   core.initialise(m, s, 0.0);
   const double M0 = core.fluid_mass();
-  FluidCells out;
-  const double dt = 1e-4;
   Box box = m.box();
-  for (int step = 0; step < 5; ++step) {
-    const std::vector<double> zc_old = m.centres(2);
-    box.hi[2] -= 2e-4 * L;  // 0.02 % per coupling
-    m.move_to(box);
-    s.af_old = s.af;
-    for (std::size_t c = 0; c < m.cells(); ++c) {
-      s.af[c] = 1 - Vs[c] / m.volumes()[c];
-      const int kz = m.ijk(c)[2];
-      s.vs[2][c] = (m.centres(2)[kz] - zc_old[kz]) / dt;  // affine: the solid moves with the mesh
-    }
-    core.advance(m, s, dt, out);
-    const double Vp = pore_volume(m, s);
-    const double lumped = (M0 / Vp - o.rho0) / o.C_f;
-    double mean = 0, spread = 0;
-    for (std::size_t c = 0; c < m.cells(); ++c) mean += out.p[c] * s.af[c] * m.volumes()[c] / Vp;
-    for (std::size_t c = 0; c < m.cells(); ++c) spread = std::max(spread, std::abs(out.p[c] - mean));
-    // Exact up to round-off: sum_c p_c V_f,c = (M - rho0 V_p) / C_f identically for the
-    // linear EOS, so only the subtraction m / V_f - rho0 rounds: eps rho0 / C_f = 5e-7 Pa
-    // per cell; 64 of them allow for the sums.
-    EXPECT_NEAR(mean, lumped, 64 * kEps * o.rho0 / o.C_f) << "coupling " << step;
-    // Uniform: nothing drives a gradient (every face's solid flux equals its swept volume
-    // to round-off), so the spread is round-off too, 64 eps K_f again.
-    EXPECT_LT(spread, 64 * kEps * o.rho0 / o.C_f) << "coupling " << step;
-    // Mass: every interior flux leaves one cell and enters the next; sealed faces carry
-    // none. 16 eps relative covers the per-cell mass <-> state conversions.
-    EXPECT_NEAR(core.fluid_mass(), M0, 16 * kEps * M0) << "coupling " << step;
-    for (int a = 0; a < 3; ++a)
-      for (int side = 0; side < 2; ++side) EXPECT_NEAR(out.wall_p[a][side], mean, 64 * kEps * o.rho0 / o.C_f);
-    if (step == 4) std::printf("[sealed] p = %.6f Pa, lumped %.6f Pa, spread %.3e Pa, mass error %.3e\n", mean,
-                               lumped, spread, core.fluid_mass() / M0 - 1);
-  }
-  EXPECT_GT(out.p[0], 5e6);  // 0.1 % of the volume, all from the pores: dV_p / V_p / C_f = 5.7 MPa
-}
-
-TEST(DarcyCore, AffineSolidUnderTransverseStrainDrivesNoFlow) {
-  // The true triaxial's deformation: z compressed, x extended, the solid moving with the
-  // mesh (affine). No fluid crosses a face relative to the solid, so every cell keeps its
-  // lumped pressure whatever the permeability; here k is tiny (1e-18 m^2), so a spurious
-  // face flux would stay as a spread instead of evening out. With the face area of the
-  // interval's end in (v_s . A) the spread was dx dA / 2 per face: the mean area over the
-  // move (the swept volume's) removes it. Tolerance: as the sealed test's, 64 eps K_f.
-  const double L = 8e-3, af0 = 0.4, k = 1e-18;
-  DarcyOptions o;
-  o.who = "/components/affine";
-  StructuredMesh m({4, 4, 4}, Box{{0, 0, 0}, {L, L, L}});
-  SolidCells s = uniform_solid(m.cells(), af0, B_of(k, o.mu, af0));
-  std::vector<double> Vs(m.cells());
-  for (std::size_t c = 0; c < m.cells(); ++c) Vs[c] = (1 - af0) * m.volumes()[c];
-  DarcyCore core(o);
-  core.initialise(m, s, 0.0);
-  const double M0 = core.fluid_mass();
-  FluidCells out;
-  const double dt = 1e-4;
-  Box box = m.box();
-  double spread = 0, mean = 0;
-  for (int step = 0; step < 5; ++step) {
-    const std::vector<double> xc_old = m.centres(0), zc_old = m.centres(2);
-    box.hi[2] -= 2e-3 * L;  // 0.2 % per coupling on z, 0.1 % out on x
-    box.hi[0] += 1e-3 * L;
+  std::vector<AffineStep> steps;
+  for (int step = 0; step < couplings; ++step) {
+    std::array<std::vector<double>, 3> old_centres{m.centres(0), m.centres(1), m.centres(2)};
+    move(box, L);
     m.move_to(box);
     s.af_old = s.af;
     for (std::size_t c = 0; c < m.cells(); ++c) {
       s.af[c] = 1 - Vs[c] / m.volumes()[c];
       const auto ijk = m.ijk(c);
-      s.vs[0][c] = (m.centres(0)[ijk[0]] - xc_old[ijk[0]]) / dt;
-      s.vs[2][c] = (m.centres(2)[ijk[2]] - zc_old[ijk[2]]) / dt;
+      for (int a = 0; a < 3; ++a) s.vs[a][c] = (m.centres(a)[ijk[a]] - old_centres[a][ijk[a]]) / dt;
     }
-    core.advance(m, s, dt, out);
+    AffineStep r;
+    core.advance(m, s, dt, r.out);
     const double Vp = pore_volume(m, s);
-    mean = 0, spread = 0;
-    for (std::size_t c = 0; c < m.cells(); ++c) mean += out.p[c] * s.af[c] * m.volumes()[c] / Vp;
-    for (std::size_t c = 0; c < m.cells(); ++c) spread = std::max(spread, std::abs(out.p[c] - mean));
-    EXPECT_NEAR(mean, (M0 / Vp - o.rho0) / o.C_f, 64 * kEps * o.rho0 / o.C_f) << "coupling " << step;
-    EXPECT_LT(spread, 64 * kEps * o.rho0 / o.C_f) << "coupling " << step;
+    r.lumped = (M0 / Vp - o.rho0) / o.C_f;
+    for (std::size_t c = 0; c < m.cells(); ++c) r.mean += r.out.p[c] * s.af[c] * m.volumes()[c] / Vp;
+    for (std::size_t c = 0; c < m.cells(); ++c) r.spread = std::max(r.spread, std::abs(r.out.p[c] - r.mean));
+    r.mass = core.fluid_mass(), r.mass0 = M0;
+    steps.push_back(std::move(r));
   }
-  std::printf("[affine] p = %.6f Pa, spread %.3e Pa\n", mean, spread);
+  return steps;
+}
+
+// 64 eps K_f: the subtraction m / V_f - rho0 rounds by eps rho0 / C_f = 5e-7 Pa per cell;
+// 64 of them allow for the sums.
+const double kPressureRoundOff = 64 * kEps * 1000 / 4.4e-7;
+
+}  // namespace
+
+// b. A sealed box compressed along z in 5 couplings (0.1 % volume strain in all), the
+// solid moving with the mesh (its volume per cell fixed): the lumped answer, uniformly.
+TEST(DarcyCore, SealedCompressionIsLumped) {
+  const auto steps = affine_box(8, 1e-11, 5, [](Box& b, double L) { b.hi[2] -= 2e-4 * L; });
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const AffineStep& r = steps[i];
+    // Exact up to round-off: sum_c p_c V_f,c = (M - rho0 V_p) / C_f identically for the
+    // linear EOS.
+    EXPECT_NEAR(r.mean, r.lumped, kPressureRoundOff) << "coupling " << i;
+    // Uniform: nothing drives a gradient (every face's solid flux equals its swept volume
+    // to round-off), so the spread is round-off too.
+    EXPECT_LT(r.spread, kPressureRoundOff) << "coupling " << i;
+    // Mass: every interior flux leaves one cell and enters the next; sealed faces carry
+    // none. 16 eps relative covers the per-cell mass <-> state conversions.
+    EXPECT_NEAR(r.mass, r.mass0, 16 * kEps * r.mass0) << "coupling " << i;
+    for (int a = 0; a < 3; ++a)
+      for (int side = 0; side < 2; ++side) EXPECT_NEAR(r.out.wall_p[a][side], r.mean, kPressureRoundOff);
+  }
+  const AffineStep& last = steps.back();
+  std::printf("[sealed] p = %.6f Pa, lumped %.6f Pa, spread %.3e Pa, mass error %.3e\n", last.mean, last.lumped,
+              last.spread, last.mass / last.mass0 - 1);
+  EXPECT_GT(last.out.p[0], 5e6);  // 0.1 % of the volume, all from the pores: dV_p / V_p / C_f = 5.7 MPa
+}
+
+TEST(DarcyCore, AffineSolidUnderTransverseStrainDrivesNoFlow) {
+  // The true triaxial's deformation: z compressed, x extended, the solid moving with the
+  // mesh. No fluid crosses a face relative to the solid, so every cell keeps its lumped
+  // pressure whatever the permeability; here k is tiny (1e-18 m^2), so a spurious face
+  // flux would stay as a spread instead of evening out. With the face area of the
+  // interval's end in (v_s . A) the spread was 69 kPa (dx dA / 2 per face); the mean area
+  // over the move (the swept volume's) removes it. Tolerance: the sealed test's.
+  const auto steps = affine_box(4, 1e-18, 5, [](Box& b, double L) {
+    b.hi[2] -= 2e-3 * L;  // 0.2 % per coupling on z, 0.1 % out on x
+    b.hi[0] += 1e-3 * L;
+  });
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_NEAR(steps[i].mean, steps[i].lumped, kPressureRoundOff) << "coupling " << i;
+    EXPECT_LT(steps[i].spread, kPressureRoundOff) << "coupling " << i;
+  }
+  std::printf("[affine] p = %.6f Pa, spread %.3e Pa\n", steps.back().mean, steps.back().spread);
 }
 
 namespace {
