@@ -224,27 +224,33 @@ TEST(FieldSolvers, StatisticsPerCouplingAndResumeBetweenCouplings) {
   // /series/fluid_liquid has one row per coupling with
   // the solver's statistics; a run resumed at step 1003 (between two couplings) ends in
   // exactly the uninterrupted run's state (positions, velocities, the fluid's cells). The
-  // fluid's first stage follows one without it.
+  // fluid's first stage follows one without it, and a second stage with it follows (the
+  // resume at 1003 is inside that one).
   for (const std::string plugin : {"fluid/piso_compressible", "fluid/cvode_compressible"}) {
     SCOPED_TRACE(plugin);
     const fs::path csv = fs::temp_directory_path() / ("grainlab_settling_r_" + std::to_string(::getpid()) + ".csv");
-    json doc = lattice_settling(csv, plugin, 2000);
+    json doc = lattice_settling(csv, plugin, 600);
     // A stage without the fluid first: its end checkpoint saves the fluid before it has
-    // ever coupled.
+    // ever coupled. A second stage with the fluid after: its start couples with dt = 0.
     doc["stages"].insert(doc["stages"].begin(), json{{"name", "rest"}, {"components", {"grain", "hertz"}},
                                                      {"until", {{"steps", 10}}}});
+    json more = doc["stages"][1];
+    more["name"] = "settle_more";
+    more["components"] = {"hertz", "liquid"};  // the grains are there already
+    more["until"] = {{"steps", 1400}};
+    doc["stages"].push_back(more);
     const fs::path a = fresh("whole"), b = fresh("resumed");
     run(doc, a, "", {1003});
     ASSERT_TRUE(fs::exists(a / "checkpoint_step1003.cbor"));
     run(doc, b, (a / "checkpoint_step1003.cbor").string());
-    const json ea = detail::read_checkpoint((a / "checkpoint_1_settle.cbor").string());
-    const json eb = detail::read_checkpoint((b / "checkpoint_1_settle.cbor").string());
+    const json ea = detail::read_checkpoint((a / "checkpoint_2_settle_more.cbor").string());
+    const json eb = detail::read_checkpoint((b / "checkpoint_2_settle_more.cbor").string());
     EXPECT_EQ(ea.at("particles"), eb.at("particles"));
     EXPECT_EQ(ea.at("components"), eb.at("components"));
     rt::File f((a / "results.h5").string());
     const std::string col = plugin == "fluid/piso_compressible" ? "pressure_iterations_1" : "steps";
     const auto rows = rt::read<double>(f.id, "/series/fluid_liquid/" + col);
-    EXPECT_EQ(rows.size(), 2000u / 5 + 1);  // the stage start's coupling and one per 5 steps
+    EXPECT_EQ(rows.size(), (600u / 5 + 1) + (1400u / 5 + 1));  // each stage's start and one per 5 steps
     fs::remove(csv);
     fs::remove_all(a);
     fs::remove_all(b);

@@ -110,6 +110,13 @@ void FieldFluid::stage_begin(SimState& s) {
 }
 
 void FieldFluid::advance(SimState& s, double dt) {
+  // A later stage's start (dt = 0, nothing has moved since the last coupling): the loads
+  // in the particles' field stand; only the metrics are this stage's to publish. (A gather
+  // here would move the mesh a second time before the solver's next step.)
+  if (initialised_ && !(dt > 0)) {
+    wall_ = {0, 0, 0};
+    return publish(s, total_);
+  }
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const SolidCells& solid = coupling_->gather(s, *drag_, rho_, mu_, initialised_ ? &cells_.u : nullptr);
@@ -124,12 +131,13 @@ void FieldFluid::advance(SimState& s, double dt) {
       for (int side = 0; side < 2; ++side)
         if (faces_[a][side].drained) cells_.wall_p[a][side] = faces_[a][side].p;
     initialised_ = true;
-  } else if (dt > 0) {
+  } else {
     core_advance(m, solid, dt, cells_);
   }
   ++couplings_;
   const auto t2 = clock::now();
-  publish(s, coupling_->apply(s, cells_, gradp_));
+  total_ = coupling_->apply(s, cells_, gradp_);
+  publish(s, total_);
   const auto t3 = clock::now();
   wall_ = {std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(),
            std::chrono::duration<double>(t3 - t2).count()};
@@ -201,6 +209,7 @@ std::vector<std::string> FieldFluid::assess(const std::vector<TimeScale>& all) c
 
 json FieldFluid::save() const {
   json j = {{"initialised", initialised_}, {"couplings", couplings_}, {"mean_p", mean_p_},
+            {"total", {total_[0], total_[1], total_[2]}},
             {"porosity", porosity_}, {"coupling", coupling_->save()}};
   if (initialised_) j["cells"] = cells_json(cells_), j["core"] = core_save();  // nothing before
   j["wall_p"] = binary_array(wall_p_);  // what the servos read until the next coupling
@@ -212,6 +221,8 @@ void FieldFluid::load(const json& j) {
   couplings_ = j.value("couplings", std::int64_t(0));
   mean_p_ = j.value("mean_p", u0_);
   porosity_ = j.value("porosity", 1.0);
+  if (j.contains("total"))
+    for (int d = 0; d < 3; ++d) total_[d] = j.at("total").at(d).get<double>();
   coupling_->load(j.value("coupling", json::object()));
   wall_p_ = j.contains("wall_p") ? array_from_binary(j, "wall_p", ptr_) : std::vector<double>{};
   if (initialised_) {

@@ -75,6 +75,7 @@ class FieldFluid : public FluidSolver {
   std::vector<double> wall_p_;
   std::int64_t couplings_ = 0;
   std::array<double, 3> wall_{0, 0, 0};  // the last coupling's gather, solve, apply (s)
+  std::array<double, 3> total_{0, 0, 0};  // the fluid's force on the grains at the last coupling (N)
 };
 
 }  // namespace grainlab::fluid
