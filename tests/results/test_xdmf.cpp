@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <pugixml.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "grainlab/component.hpp"
@@ -169,4 +174,51 @@ TEST(Xdmf, FluidFieldOffTheMeshIsRefused) {
   } catch (const grainlab::RunError& e) {
     EXPECT_NE(std::string(e.what()).find("/snapshots/00000/fluid/cells/pressure"), std::string::npos) << e.what();
   }
+}
+
+TEST(Xdmf, EachSnapshotAppendsAndTheFileEqualsAWholeRewrite) {
+  // The index grows by appending each snapshot's step before the footer, so the cost of a
+  // snapshot does not grow with those before it (the whole document used to be rebuilt:
+  // 250 / 2000 one-particle snapshots took 1.3 / 64 s). Here 800 snapshots of the 4-grain
+  // scene, timed in halves: the second half (snapshots 401-800, each appended to an index
+  // twice as long) may take at most 2x the first (quadratic would be ~3x; the HDF5 side is
+  // linear) - a generous bound for a shared machine. And the appended file is byte for byte
+  // the file a fresh index of the same snapshots writes (resume rewrites it whole).
+  rt::TempDir dir("xdmf_append");
+  rt::SnapScene sc;
+  std::string appended;
+  double first = 0, second = 0;
+  {
+    grainlab::Hdf5Recorder rec(dir.str());
+    for (int half = 0; half < 2; ++half) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < 400; ++k) {
+        sc.s.time = 1e-3 * (400 * half + k);
+        rec.snapshot(sc.s, "t");
+      }
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      (half == 0 ? first : second) = dt;
+    }
+  }
+  std::ifstream a(dir.path / "snapshots.xdmf");
+  appended.assign(std::istreambuf_iterator<char>(a), std::istreambuf_iterator<char>());
+  {
+    grainlab::Hdf5Recorder again(dir.str(), true);  // reopened: the index is written whole
+    sc.s.time = 1.0;
+    again.snapshot(sc.s, "t");
+  }
+  std::ifstream b(dir.path / "snapshots.xdmf");
+  const std::string whole((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  std::printf("  800 snapshots: first 400 in %.3f s, second 400 in %.3f s; index %zu bytes\n", first, second,
+              appended.size());
+  EXPECT_LT(second, 2.0 * first);
+  // The reopened index holds the 800 steps unchanged, then the 801st.
+  const std::size_t footer = appended.rfind("    </Grid>\n  </Domain>");
+  ASSERT_NE(footer, std::string::npos);
+  EXPECT_EQ(whole.substr(0, footer), appended.substr(0, footer));
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_string(whole.c_str()));
+  std::size_t steps = 0;
+  for (auto g : doc.child("Xdmf").child("Domain").child("Grid").children("Grid")) steps += bool(g);
+  EXPECT_EQ(steps, 801u);
 }

@@ -45,8 +45,16 @@ struct SnapshotRecord {
 void read_fluid_record(hid_t file, SnapshotRecord& r);
 
 // Rewrites <dir>/snapshots.xdmf (atomically: temp file + rename) listing every snapshot.
-void write_snapshots_xdmf(const std::string& dir, const std::string& h5_name,
-                          const std::vector<SnapshotRecord>& snapshots);
+// snapshots.xdmf over `snapshots` (the complete ones, in index order), which only grow
+// between two calls: each call appends the new steps (xdmf_writer.cpp).
+class XdmfIndex {
+ public:
+  void write(const std::string& dir, const std::string& h5_name, const std::vector<SnapshotRecord>& snapshots);
+
+ private:
+  std::size_t written_ = 0;  // steps in the file
+  std::size_t body_end_ = 0; // byte offset of the footer
+};
 
 struct Hdf5Recorder::Impl {
   std::string dir;
@@ -55,6 +63,7 @@ struct Hdf5Recorder::Impl {
   std::map<std::string, SeriesBuffer> series;
   std::vector<SnapshotRecord> snapshots;  // complete snapshots, in index order
   std::size_t next_snapshot = 0;           // index of the next one
+  XdmfIndex xdmf;                          // snapshots.xdmf over `snapshots`
 
   // The series for `group`, created on its first row (or reopened from an appended file).
   SeriesBuffer& series_for(const std::string& group,

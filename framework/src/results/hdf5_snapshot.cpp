@@ -155,7 +155,7 @@ void Hdf5Recorder::snapshot(const SimState& s, const std::string& label) {
   impl_->snapshots.push_back(rec);
   impl_->next_snapshot = index + 1;
   impl_->sync();  // the XDMF below must only point at data that is on disk
-  write_snapshots_xdmf(impl_->dir, "results.h5", impl_->snapshots);
+  impl_->xdmf.write(impl_->dir, "results.h5", impl_->snapshots);
 }
 
 std::size_t Hdf5Recorder::snapshot_count() const { return impl_->snapshots.size(); }

@@ -3,7 +3,10 @@
 #include <pugixml.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "grainlab/errors.hpp"
 #include "hdf5_impl.hpp"
@@ -72,73 +75,112 @@ void fluid_grid(pugi::xml_node step, const SnapshotRecord& s, const std::string&
   }
 }
 
+// One time step of the temporal collection: the snapshot's spatial collection (fluid
+// cells, particles, contacts) appended to `parent`.
+void step_grid(pugi::xml_node parent, const SnapshotRecord& s, const std::string& h5_name) {
+  const std::string base = "/snapshots/" + s.group;
+  const std::string n = std::to_string(s.particles), n3 = n + " 3";
+  auto step = parent.append_child("Grid");
+  step.append_attribute("Name") = (s.group + (s.label.empty() ? "" : " " + s.label)).c_str();
+  step.append_attribute("GridType") = "Collection";
+  step.append_attribute("CollectionType") = "Spatial";
+  step.append_child("Time").append_attribute("Value") = fmt_double(s.time).c_str();
+  if (s.fluid) fluid_grid(step, s, h5_name, base + "/fluid");
+  if (s.particles == 0) return;  // nothing to draw; the time step stays listed
+
+  auto pg = step.append_child("Grid");
+  pg.append_attribute("Name") = "particles";
+  pg.append_attribute("GridType") = "Uniform";
+  auto pt = pg.append_child("Topology");
+  pt.append_attribute("TopologyType") = "Polyvertex";
+  pt.append_attribute("NumberOfElements") = n.c_str();
+  pt.append_attribute("NodesPerElement") = "1";
+  data_item(pt, n, true, h5_name, base + "/xdmf_vertices");
+  geometry(pg, n3, h5_name, base);
+  attribute(pg, "id", "Scalar", "Node", n, true, h5_name, base + "/id");
+  attribute(pg, "radius", "Scalar", "Node", n, false, h5_name, base + "/radius");
+  attribute(pg, "velocity", "Vector", "Node", n3, false, h5_name, base + "/velocity");
+  attribute(pg, "omega", "Vector", "Node", n3, false, h5_name, base + "/omega");
+  attribute(pg, "force", "Vector", "Node", n3, false, h5_name, base + "/force");
+  attribute(pg, "force_magnitude", "Scalar", "Node", n, false, h5_name,
+            base + "/force_magnitude");
+
+  if (s.contacts == 0) return;
+  // Contacts as 2-node lines between the particle centres, on the same points.
+  const std::string m = std::to_string(s.contacts);
+  auto cg = step.append_child("Grid");
+  cg.append_attribute("Name") = "contacts";
+  cg.append_attribute("GridType") = "Uniform";
+  auto ct = cg.append_child("Topology");
+  ct.append_attribute("TopologyType") = "Polyline";
+  ct.append_attribute("NumberOfElements") = m.c_str();
+  ct.append_attribute("NodesPerElement") = "2";
+  data_item(ct, m + " 2", true, h5_name, base + "/contacts/nodes");
+  geometry(cg, n3, h5_name, base);
+  attribute(cg, "fn", "Scalar", "Cell", m, false, h5_name, base + "/contacts/fn");
+  attribute(cg, "force", "Vector", "Cell", m + " 3", false, h5_name, base + "/contacts/force");
+}
+
+// The file around the steps. Fixed text, so that new steps go in before the footer.
+constexpr const char* kHeader =
+    "<?xml version=\"1.0\"?>\n"
+    "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+    "  <Domain>\n"
+    "    <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+constexpr const char* kFooter = "    </Grid>\n  </Domain>\n</Xdmf>\n";
+
+std::string step_text(const SnapshotRecord& s, const std::string& h5_name) {
+  pugi::xml_document doc;
+  step_grid(doc, s, h5_name);
+  std::ostringstream o;
+  for (pugi::xml_node n : doc.children()) n.print(o, "  ", pugi::format_default, pugi::encoding_utf8, 3);
+  return o.str();
+}
+
 }  // namespace
 
-void write_snapshots_xdmf(const std::string& dir, const std::string& h5_name,
-                          const std::vector<SnapshotRecord>& snapshots) {
-  pugi::xml_document doc;
-  auto decl = doc.append_child(pugi::node_declaration);
-  decl.append_attribute("version") = "1.0";
-  auto root = doc.append_child("Xdmf");
-  root.append_attribute("Version") = "3.0";
-  root.append_attribute("xmlns:xi") = "http://www.w3.org/2001/XInclude";
-  auto series = root.append_child("Domain").append_child("Grid");
-  series.append_attribute("Name") = "snapshots";
-  series.append_attribute("GridType") = "Collection";
-  series.append_attribute("CollectionType") = "Temporal";
-
-  for (const auto& s : snapshots) {
-    const std::string base = "/snapshots/" + s.group;
-    const std::string n = std::to_string(s.particles), n3 = n + " 3";
-    auto step = series.append_child("Grid");
-    step.append_attribute("Name") = (s.group + (s.label.empty() ? "" : " " + s.label)).c_str();
-    step.append_attribute("GridType") = "Collection";
-    step.append_attribute("CollectionType") = "Spatial";
-    step.append_child("Time").append_attribute("Value") = fmt_double(s.time).c_str();
-    if (s.fluid) fluid_grid(step, s, h5_name, base + "/fluid");
-    if (s.particles == 0) continue;  // nothing to draw; the time step stays listed
-
-    auto pg = step.append_child("Grid");
-    pg.append_attribute("Name") = "particles";
-    pg.append_attribute("GridType") = "Uniform";
-    auto pt = pg.append_child("Topology");
-    pt.append_attribute("TopologyType") = "Polyvertex";
-    pt.append_attribute("NumberOfElements") = n.c_str();
-    pt.append_attribute("NodesPerElement") = "1";
-    data_item(pt, n, true, h5_name, base + "/xdmf_vertices");
-    geometry(pg, n3, h5_name, base);
-    attribute(pg, "id", "Scalar", "Node", n, true, h5_name, base + "/id");
-    attribute(pg, "radius", "Scalar", "Node", n, false, h5_name, base + "/radius");
-    attribute(pg, "velocity", "Vector", "Node", n3, false, h5_name, base + "/velocity");
-    attribute(pg, "omega", "Vector", "Node", n3, false, h5_name, base + "/omega");
-    attribute(pg, "force", "Vector", "Node", n3, false, h5_name, base + "/force");
-    attribute(pg, "force_magnitude", "Scalar", "Node", n, false, h5_name,
-              base + "/force_magnitude");
-
-    if (s.contacts == 0) continue;
-    // Contacts as 2-node lines between the particle centres, on the same points.
-    const std::string m = std::to_string(s.contacts);
-    auto cg = step.append_child("Grid");
-    cg.append_attribute("Name") = "contacts";
-    cg.append_attribute("GridType") = "Uniform";
-    auto ct = cg.append_child("Topology");
-    ct.append_attribute("TopologyType") = "Polyline";
-    ct.append_attribute("NumberOfElements") = m.c_str();
-    ct.append_attribute("NodesPerElement") = "2";
-    data_item(ct, m + " 2", true, h5_name, base + "/contacts/nodes");
-    geometry(cg, n3, h5_name, base);
-    attribute(cg, "fn", "Scalar", "Cell", m, false, h5_name, base + "/contacts/fn");
-    attribute(cg, "force", "Vector", "Cell", m + " 3", false, h5_name, base + "/contacts/force");
-  }
-
+// Each snapshot adds one step: its text goes where the footer was, followed by the footer,
+// in one write, so the cost of a snapshot does not grow with the number before it (the
+// whole document was rebuilt and rewritten every time: quadratic). The file is rewritten
+// whole (to a temporary, renamed over it: a reader never sees half a file) the first time,
+// after a resume, or when the file is not the one this index wrote.
+void XdmfIndex::write(const std::string& dir, const std::string& h5_name,
+                      const std::vector<SnapshotRecord>& snapshots) {
   namespace fs = std::filesystem;
   const fs::path target = fs::path(dir) / "snapshots.xdmf";
-  const fs::path tmp = fs::path(dir) / "snapshots.xdmf.tmp";
-  if (!doc.save_file(tmp.c_str(), "  ", pugi::format_default, pugi::encoding_utf8))
-    throw RunError("cannot write " + tmp.string());
   std::error_code ec;
-  fs::rename(tmp, target, ec);  // atomic: a reader never sees half a file
-  if (ec) throw RunError("cannot write " + target.string() + ": " + ec.message());
+  const bool appendable = written_ > 0 && snapshots.size() >= written_ &&
+                          fs::file_size(target, ec) == body_end_ + std::strlen(kFooter) && !ec;
+  if (!appendable) {
+    std::string text = kHeader;
+    for (const auto& s : snapshots) text += step_text(s, h5_name);
+    body_end_ = text.size();
+    text += kFooter;
+    const fs::path tmp = fs::path(dir) / "snapshots.xdmf.tmp";
+    {
+      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+      f << text;
+      if (!f.flush()) throw RunError("cannot write " + tmp.string());
+    }
+    fs::rename(tmp, target, ec);  // atomic: a reader never sees half a file
+    if (ec) throw RunError("cannot write " + target.string() + ": " + ec.message());
+    written_ = snapshots.size();
+    return;
+  }
+  std::string add;
+  for (std::size_t k = written_; k < snapshots.size(); ++k) add += step_text(snapshots[k], h5_name);
+  const std::size_t body = add.size();
+  add += kFooter;
+  // One write of the new steps and the footer over the old footer: a killed process leaves
+  // either the old file or the new one (a single write to a regular file is not torn by a
+  // signal).
+  std::FILE* f = std::fopen(target.c_str(), "r+b");
+  if (!f) throw RunError("cannot open " + target.string() + " to add a snapshot");
+  const bool ok = std::fseek(f, long(body_end_), SEEK_SET) == 0 &&
+                  std::fwrite(add.data(), 1, add.size(), f) == add.size();
+  if (std::fclose(f) != 0 || !ok) throw RunError("cannot write " + target.string());
+  body_end_ += body;
+  written_ = snapshots.size();
 }
 
 }  // namespace grainlab
