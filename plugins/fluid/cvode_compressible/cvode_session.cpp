@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "darcy_number.hpp"
+#include "grainlab/fluid/number_text.hpp"
 #include "nested_dissection.hpp"
 #include "grainlab/errors.hpp"
 

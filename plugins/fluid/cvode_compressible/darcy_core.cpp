@@ -7,7 +7,7 @@
 #include <cstring>
 
 #include "cvode_session.hpp"
-#include "darcy_number.hpp"
+#include "grainlab/fluid/number_text.hpp"
 #include "grainlab/errors.hpp"
 
 namespace grainlab::fluid {

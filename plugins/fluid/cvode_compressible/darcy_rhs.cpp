@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "darcy_core.hpp"
-#include "darcy_number.hpp"
+#include "grainlab/fluid/number_text.hpp"
 #include "darcy_system.hpp"
 
 namespace grainlab::fluid {

@@ -2,6 +2,8 @@
 // (piso_core.hpp has the discretisation; docs/fluid-piso.md the reasoning and the tests).
 #include "piso_core.hpp"
 
+#include "grainlab/fluid/number_text.hpp"
+
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -18,12 +20,6 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;  // column-major: serial products, thread-independent
 using Vec = Eigen::VectorXd;
-
-std::string num(double v) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
-}
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -149,20 +145,20 @@ void PisoCore::Impl::check_inputs(const mesh::StructuredMesh& m, const SolidCell
   for (std::size_t c = 0; c < N; ++c) {
     for (const double* a : {&s.af[c], &s.af_old[c]})
       if (!(*a > 0 && *a <= 1))
-        throw RunError(err("fluid fraction a_f = " + num(*a) + " in cell " + std::to_string(c) +
+        throw RunError(err("fluid fraction a_f = " + number(*a) + " in cell " + std::to_string(c) +
                            (a == &s.af[c] ? "" : " (af_old)") +
                            " is outside (0, 1]; the solid volume exceeds the cell (refine the "
                            "void-fraction model or coarsen the mesh) or the input is corrupt"));
     if (!(finite(s.B[c]) && s.B[c] >= 0))
-      throw RunError(err("the implicit exchange coefficient B = " + num(s.B[c]) + " kg/m^3/s in cell " +
+      throw RunError(err("the implicit exchange coefficient B = " + number(s.B[c]) + " kg/m^3/s in cell " +
                          std::to_string(c) + " is not finite and >= 0; check the drag law's inputs"));
     for (int d = 0; d < 3; ++d) {
       if (!finite(s.S[d][c]))
-        throw RunError(err("the explicit exchange S_" + std::string(1, "xyz"[d]) + " = " + num(s.S[d][c]) +
+        throw RunError(err("the explicit exchange S_" + std::string(1, "xyz"[d]) + " = " + number(s.S[d][c]) +
                            " N/m^3 in cell " + std::to_string(c) +
                            " is not finite; a particle velocity or drag coefficient is NaN/inf upstream"));
       if (!s.vs[d].empty() && !finite(s.vs[d][c]))
-        throw RunError(err("the solid velocity vs_" + std::string(1, "xyz"[d]) + " = " + num(s.vs[d][c]) +
+        throw RunError(err("the solid velocity vs_" + std::string(1, "xyz"[d]) + " = " + number(s.vs[d][c]) +
                            " m/s in cell " + std::to_string(c) + " is not finite"));
     }
   }
@@ -173,11 +169,11 @@ void PisoCore::Impl::check_state(const char* when) const {
     const double r = o.rho0 + o.C_f * p[c];
     if (!finite(p[c]) || !finite(u[0][c]) || !finite(u[1][c]) || !finite(u[2][c]))
       throw RunError(err(std::string("NaN/inf ") + when + " in cell " + std::to_string(c) + " (p = " +
-                         num(p[c]) + " Pa, u = (" + num(u[0][c]) + ", " + num(u[1][c]) + ", " +
-                         num(u[2][c]) + ") m/s); reduce the time step or check the inputs"));
+                         number(p[c]) + " Pa, u = (" + number(u[0][c]) + ", " + number(u[1][c]) + ", " +
+                         number(u[2][c]) + ") m/s); reduce the time step or check the inputs"));
     if (!(r > 0))
-      throw RunError(err(std::string("the fluid density ") + when + " is " + num(r) + " kg/m^3 in cell " +
-                         std::to_string(c) + " (p = " + num(p[c]) + " Pa, rho = rho0 + C_f p, Eq. 18); "
+      throw RunError(err(std::string("the fluid density ") + when + " is " + number(r) + " kg/m^3 in cell " +
+                         std::to_string(c) + " (p = " + number(p[c]) + " Pa, rho = rho0 + C_f p, Eq. 18); "
                          "the pore fluid has been stretched beyond cavitation: reduce the time step "
                          "or the loading rate"));
   }
@@ -231,9 +227,9 @@ PisoCore::PisoCore(PisoOptions o) : d_(std::make_unique<Impl>()) {
   auto bad = [&](bool b, const std::string& what) {
     if (b) throw InputError(q.who + ": " + what);
   };
-  bad(!(q.rho0 > 0 && finite(q.rho0)), "rho0 = " + num(q.rho0) + " kg/m^3; give a positive density");
-  bad(!(q.C_f > 0 && finite(q.C_f)), "C_f = " + num(q.C_f) + " s^2/m^2; give a positive compressibility (water: 4.4e-7)");
-  bad(!(q.mu >= 0 && finite(q.mu)), "mu = " + num(q.mu) + " Pa s; give a viscosity >= 0");
+  bad(!(q.rho0 > 0 && finite(q.rho0)), "rho0 = " + number(q.rho0) + " kg/m^3; give a positive density");
+  bad(!(q.C_f > 0 && finite(q.C_f)), "C_f = " + number(q.C_f) + " s^2/m^2; give a positive compressibility (water: 4.4e-7)");
+  bad(!(q.mu >= 0 && finite(q.mu)), "mu = " + number(q.mu) + " Pa s; give a viscosity >= 0");
   bad(q.correctors < 1, "correctors = " + std::to_string(q.correctors) + "; PISO needs at least 1 (2 usual)");
   bad(!(q.pressure_tolerance > 0 && q.momentum_tolerance > 0), "the solver tolerances must be > 0");
   bad(q.max_iterations < 1, "max_iterations must be >= 1");
@@ -287,27 +283,27 @@ void PisoCore::advance(const mesh::StructuredMesh& m, const SolidCells& s, doubl
     throw RunError(I.err("the mesh has " + std::to_string(m.cells()) + " cells, the fluid state " +
                          std::to_string(I.p.size()) + "; the mesh must keep its cell counts"));
   if (I.nc != m.cells() || I.n != m.n()) I.build(m);  // after load
-  if (!(dt > 0 && finite(dt))) throw RunError(I.err("time step dt = " + num(dt) + " s; it must be > 0"));
+  if (!(dt > 0 && finite(dt))) throw RunError(I.err("time step dt = " + number(dt) + " s; it must be > 0"));
   I.check_inputs(m, s);
   {  // the swept volumes must describe one move from the mesh the fluid last saw
     const double v = I.h_prev[0] * I.h_prev[1] * I.h_prev[2], v_old = m.old_volumes()[0];
     if (!(std::abs(v_old - v) <= 1e-9 * v))
-      throw RunError(I.err("the mesh's old cell volume " + num(v_old) + " m^3 is not that of the mesh at the "
-                           "last step's end (" + num(v) + " m^3); move the mesh exactly once per advance"));
+      throw RunError(I.err("the mesh's old cell volume " + number(v_old) + " m^3 is not that of the mesh at the "
+                           "last step's end (" + number(v) + " m^3); move the mesh exactly once per advance"));
   }
   {
     const auto L = I.limits(m);
     const double tol = 1 + 1e-12;  // dt computed as the limit itself passes
     if (dt > L.acoustic * tol)
-      throw RunError(I.err("dt = " + num(dt) + " s exceeds the acoustic limit max_acoustic_courant h / c = " +
-                           num(o.max_acoustic_courant) + " x " + num(L.h) + " m / " + num(1 / std::sqrt(o.C_f)) +
-                           " m/s = " + num(L.acoustic) + " s (acoustic Courant " +
-                           num(dt / (L.h * std::sqrt(o.C_f))) + "); couple more often (every: {steps: N} with N " +
-                           num(std::ceil(dt / L.acoustic)) + " times smaller) or raise max_acoustic_courant"));
+      throw RunError(I.err("dt = " + number(dt) + " s exceeds the acoustic limit max_acoustic_courant h / c = " +
+                           number(o.max_acoustic_courant) + " x " + number(L.h) + " m / " + number(1 / std::sqrt(o.C_f)) +
+                           " m/s = " + number(L.acoustic) + " s (acoustic Courant " +
+                           number(dt / (L.h * std::sqrt(o.C_f))) + "); couple more often (every: {steps: N} with N " +
+                           number(std::ceil(dt / L.acoustic)) + " times smaller) or raise max_acoustic_courant"));
     if (dt > L.convective * tol)
-      throw RunError(I.err("dt = " + num(dt) + " s exceeds the convective Courant limit max_courant / max(sum |u|/h) = " +
-                           num(o.max_courant) + " / " + num(L.rate) + " 1/s = " + num(L.convective) +
-                           " s; couple more often (every: {steps: N} with N " + num(std::ceil(dt / L.convective)) +
+      throw RunError(I.err("dt = " + number(dt) + " s exceeds the convective Courant limit max_courant / max(sum |u|/h) = " +
+                           number(o.max_courant) + " / " + number(L.rate) + " 1/s = " + number(L.convective) +
+                           " s; couple more often (every: {steps: N} with N " + number(std::ceil(dt / L.convective)) +
                            " times smaller) or raise max_courant"));
   }
   // A failed step leaves the state as it was (the caller may reload or stop).
@@ -393,7 +389,7 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
     I.aP[c] = Mv[I.diag_at[c]];
     // Only an inflow through a drained face lowers it (zero-gradient u carried in).
     if (!(I.aP[c] > 0 && finite(I.aP[c])))
-      throw RunError(I.err("the momentum matrix's diagonal is " + num(I.aP[c]) + " in cell " + std::to_string(c) +
+      throw RunError(I.err("the momentum matrix's diagonal is " + number(I.aP[c]) + " in cell " + std::to_string(c) +
                            ": the inflow through a drained face exceeds the cell's fluid mass per step; "
                            "reduce dt (couple more often)"));
   }
@@ -412,8 +408,8 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
       I.tmp = solver.solveWithGuess(I.rhs, I.x);
       if (solver.info() != Eigen::Success || !I.tmp.allFinite())
         throw RunError(I.err("the momentum predictor (u_" + std::string(1, "xyz"[d]) + ") did not reach the relative residual " +
-                             num(o.momentum_tolerance) + " in " + std::to_string(o.max_iterations) +
-                             " iterations (reached " + num(solver.error()) + " after " +
+                             number(o.momentum_tolerance) + " in " + std::to_string(o.max_iterations) +
+                             " iterations (reached " + number(solver.error()) + " after " +
                              std::to_string(solver.iterations()) + "); reduce dt or raise max_iterations"));
       I.stats.momentum_iterations = std::max(I.stats.momentum_iterations, int(solver.iterations()));
       I.stats.momentum_residual = std::max(I.stats.momentum_residual, solver.error());
@@ -478,8 +474,8 @@ void PisoCore::Impl::step(const mesh::StructuredMesh& m, const SolidCells& s, do
     I.tmp = cg.solveWithGuess(I.rhs, I.x);
     if (cg.info() != Eigen::Success || !I.tmp.allFinite())
       throw RunError(I.err("the pressure equation (corrector " + std::to_string(corr + 1) +
-                           ") did not reach the relative residual " + num(o.pressure_tolerance) + " in " +
-                           std::to_string(o.max_iterations) + " iterations (reached " + num(cg.error()) +
+                           ") did not reach the relative residual " + number(o.pressure_tolerance) + " in " +
+                           std::to_string(o.max_iterations) + " iterations (reached " + number(cg.error()) +
                            " after " + std::to_string(cg.iterations()) +
                            "); reduce dt or raise max_iterations / pressure_tolerance"));
     I.stats.pressure_iterations.push_back(int(cg.iterations()));

@@ -2,25 +2,15 @@
 #include "grainlab/fluid/field_coupling.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 
 #include "grainlab/binary_arrays.hpp"
 #include "grainlab/errors.hpp"
+#include "grainlab/fluid/number_text.hpp"
 #include "grainlab/mesh/fields.hpp"
 
 namespace grainlab::fluid {
-
-namespace {
-
-std::string num(double v) {
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
-}
-
-}  // namespace
 
 const SolidCells& FieldCoupling::gather(SimState& s, const DragLaw& drag, double rho_f, double mu_f,
                                         const CellVector* u_f) {
@@ -43,7 +33,7 @@ const SolidCells& FieldCoupling::gather(SimState& s, const DragLaw& drag, double
     if (!(solid_.af[c] > 1e-9) || !(solid_.af[c] <= 1)) {
       const auto ijk = m.ijk(c);
       throw RunError(who_ + "/params/cells: cell (" + std::to_string(ijk[0]) + ", " + std::to_string(ijk[1]) +
-                     ", " + std::to_string(ijk[2]) + ") has fluid fraction " + num(solid_.af[c]) +
+                     ", " + std::to_string(ijk[2]) + ") has fluid fraction " + number(solid_.af[c]) +
                      " at step " + std::to_string(s.step) +
                      ", outside (0, 1]; use fewer, larger cells (a cell must hold pore space)");
     }

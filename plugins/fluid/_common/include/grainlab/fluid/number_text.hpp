@@ -1,6 +1,6 @@
 #pragma once
-// Numbers in error messages in shortest round-trip form: what is printed reads back as the
-// value that failed.
+// Numbers in the field solvers' error messages in shortest round-trip form: what is
+// printed reads back as the value that failed.
 #include <charconv>
 #include <string>
 
