@@ -8,6 +8,7 @@
 #include <map>
 
 #include "../../framework/src/scheduler/checkpoint.hpp"
+#include "../results/h5_read.hpp"
 #include "engine_fixture.hpp"
 #include "grainlab/errors.hpp"
 #include "grainlab/experiment.hpp"
@@ -103,6 +104,32 @@ TEST(Scheduler, StagesRunInOrderWithTheirEndConditions) {
   EXPECT_EQ(c0.at("particles").at("id").size(), 220u);      // the generator ran once
   EXPECT_EQ(c2.at("particles").at("id").size(), 220u);
   EXPECT_TRUE(fs::exists(out / "results.h5"));
+}
+
+// /series/stages: what each stage cost the process (the comparison report's cost columns).
+// Steps are exact; the times are bounded by each other (the loop is inside the stage, the
+// fluid's couplings inside the loop), and the peak memory only grows.
+TEST(Scheduler, EachStageRecordsItsCost) {
+  const auto out = tmpdir("cost");
+  run(small_doc(), out.string());
+  rt::File f((out / "results.h5").string());
+  auto col = [&](const char* c) { return rt::read<double>(f.id, std::string("/series/stages/") + c); };
+  const auto idx = col("stage_index"), steps = col("stage_steps"), step = col("step");
+  const auto wall = col("wall_time"), loop = col("loop_time"), fluid = col("fluid_time");
+  const auto rss = col("peak_rss"), particles = col("particles");
+  ASSERT_EQ(idx.size(), 3u);
+  const std::array<double, 3> expected_steps{3000, 500, 250}, expected_step{3000, 3500, 3750};
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(idx[k], double(k));
+    EXPECT_EQ(steps[k], expected_steps[k]);
+    EXPECT_EQ(step[k], expected_step[k]);
+    EXPECT_EQ(particles[k], 220.0);
+    EXPECT_GT(loop[k], 0.0);
+    EXPECT_LE(loop[k], wall[k]);
+    EXPECT_EQ(fluid[k], 0.0);  // no fluid in this graph
+    EXPECT_GT(rss[k], 1e6);    // the process holds at least its libraries
+    if (k > 0) EXPECT_GE(rss[k], rss[k - 1]);
+  }
 }
 
 TEST(Scheduler, ResumedRunEqualsUninterruptedRun) {

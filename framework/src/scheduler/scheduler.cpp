@@ -6,6 +6,7 @@
 #include "grainlab/scheduler.hpp"
 
 #include <omp.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <array>
@@ -77,6 +78,7 @@ struct Instance {
   Interval interval;                            // its `every`: a sink's records, a fluid's couplings
   std::array<Interval, kPhases> phase_interval;  // the same `every`, for its at_phase hooks
   double coupled_at = 0;                        // a fluid's last coupling time (s)
+  double coupling_seconds = 0;                  // a fluid's wall time inside couple() so far
   bool every_step() const { return interval.kind == Interval::None; }
 };
 
@@ -105,6 +107,7 @@ void schedule_from(const json& j, std::vector<Instance>& inst) {
 // One coupling of fluid f: the interval checked against its limit, then advance, then its
 // solver's statistics of this coupling as one row of /series/fluid_<id> (docs/results.md).
 void couple(Instance& c, FluidSolver& f, SimState& s, Recorder& rec) {
+  const auto t0 = std::chrono::steady_clock::now();
   const double elapsed = s.time - c.coupled_at;
   const double limit = f.max_time_step(s);
   if (elapsed > limit * (1 + 1e-12)) {
@@ -119,6 +122,14 @@ void couple(Instance& c, FluidSolver& f, SimState& s, Recorder& rec) {
   f.record(s, rec, "fluid_" + c.id);
   c.coupled_at = s.time;
   c.interval.mark(s);
+  c.coupling_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The process's peak resident memory so far (bytes; Linux reports ru_maxrss in KiB).
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) * 1024.0;
 }
 
 json plugins_json(const std::vector<Instance>& inst, const Registry& reg) {
@@ -318,6 +329,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
   for (std::size_t si = first_stage; si < stages.size(); ++si) {
     const json& st = stages[si];
     const std::string sptr = "/stages/" + std::to_string(si);
+    const auto stage_wall0 = std::chrono::steady_clock::now();
     s.stage = st.at("name").get<std::string>();
     const bool continuing = resume_mid_stage && si == first_stage;  // resumed inside it
     s.stage_step = continuing ? resume_ckpt.at("stage_step").get<std::int64_t>() : 0;
@@ -511,6 +523,12 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     detail::Progress progress(s.stage, opt.quiet);
     const auto loop_t0 = std::chrono::steady_clock::now();
     const std::int64_t loop_step0 = s.step;
+    auto fluid_seconds = [&] {
+      double sum = 0;
+      for (auto& [c, f] : fluids) sum += c->coupling_seconds;
+      return sum;
+    };
+    const double fluid_seconds0 = fluid_seconds();
 
     if (!(s.dt > 0) && !cond.done(s, s.time - stage_t0))
       throw InputError("/dem/dt: not given, and stage '" + s.stage + "' (" + sptr +
@@ -547,8 +565,11 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       }
     }
     progress.finish(s.step);
-    loop_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_t0).count();
+    const double stage_loop =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_t0).count();
+    loop_seconds += stage_loop;
     particle_steps += double(s.step - loop_step0) * double(s.particles.size());
+    const double stage_fluid = fluid_seconds() - fluid_seconds0;
     for (auto& [c, sink] : sinks) {
       s.metrics.set_writer(c->id);
       sink->observe(s, rec);
@@ -557,6 +578,19 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       s.metrics.set_writer(c->id);
       c->obj->stage_end(s);
     }
+    // What the stage cost this process (docs/results.md, /series/stages): the comparison
+    // report's cost columns. A resumed stage's row covers the resumed part only.
+    rec.row("stages", {{"stage_index", double(si)},
+                       {"step", double(s.step)},
+                       {"stage_steps", double(s.step - loop_step0)},
+                       {"time", s.time},
+                       {"particles", double(s.particles.size())},
+                       {"contacts", double(engine.stats().contacts)},
+                       {"wall_time", std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_wall0).count()},
+                       {"loop_time", stage_loop},
+                       {"fluid_time", stage_fluid},
+                       {"peak_rss", peak_rss_bytes()},
+                       {"threads", double(omp_get_max_threads())}});
     rec.snapshot(s, s.stage);
     rec.flush();
     if (checkpoints)
