@@ -20,6 +20,7 @@ usage() { echo "usage: $0 start|stop STATE_DIR" >&2; exit 2; }
 [ $# -eq 2 ] || usage
 cmd=$1
 [ -n "$2" ] || usage
+if [ "$cmd" = stop ] && [ ! -d "$2" ]; then exit 0; fi
 mkdir -p "$2" 2>/dev/null || { log "cannot create $2"; exit 1; }
 STATE_DIR=$(cd "$2" && pwd -P) || exit 1
 CONF=$STATE_DIR/slurm.conf
@@ -38,23 +39,31 @@ alive() { [ -n "${1:-}" ] && kill -0 "$1" 2>/dev/null; }
 
 # pids of processes whose environment carries our marker
 marked_pids() {
-  local d pid
-  for d in /proc/[0-9]*; do
-    pid=${d#/proc/}
-    [ "$pid" = "$$" ] && continue
-    tr '\0' '\n' <"$d/environ" 2>/dev/null | grep -qxF "$MARK" && echo "$pid"
+  local f pid
+  for f in $(grep -lzxF "$MARK" /proc/[0-9]*/environ 2>/dev/null); do
+    pid=${f#/proc/}; pid=${pid%/environ}
+    [ "$pid" = "$$" ] || [ "$pid" = "$BASHPID" ] || echo "$pid"
   done
 }
+is_ours() { grep -qzxF "$MARK" "/proc/$1/environ" 2>/dev/null; }
 
-# stop_pid NAME PID: TERM, wait up to 10 s, then KILL
-stop_pid() {
-  local name=$1 pid=$2 i
-  alive "$pid" || return 0
-  kill -TERM "$pid" 2>/dev/null
-  for i in $(seq 1 100); do alive "$pid" || return 0; sleep 0.1; done
-  log "$name (pid $pid) ignored SIGTERM; SIGKILL"
-  kill -KILL "$pid" 2>/dev/null
-  for i in $(seq 1 20); do alive "$pid" || return 0; sleep 0.1; done
+# stop_pids PID...: TERM all at once, wait up to 10 s, then KILL (each daemon takes ~2 s to exit)
+stop_pids() {
+  local p i left=()
+  [ $# -gt 0 ] || return 0
+  kill -TERM "$@" 2>/dev/null
+  for i in $(seq 1 100); do
+    left=(); for p in "$@"; do alive "$p" && left+=("$p"); done
+    [ ${#left[@]} -eq 0 ] && return 0
+    sleep 0.1
+  done
+  log "pids ${left[*]} ignored SIGTERM; SIGKILL"
+  kill -KILL "${left[@]}" 2>/dev/null
+  for i in $(seq 1 20); do
+    left=(); for p in "$@"; do alive "$p" && left+=("$p"); done
+    [ ${#left[@]} -eq 0 ] && return 0
+    sleep 0.1
+  done
 }
 
 do_stop() {
@@ -69,21 +78,22 @@ do_stop() {
       done
     fi
   fi
+  local pids=()
   for name in slurmd slurmctld munged; do
     f=$STATE_DIR/$name.pid
     [ -f "$f" ] || continue
     pid=$(cat "$f" 2>/dev/null)
-    # only if that pid is still the daemon we started (pids get reused)
-    if alive "$pid" && tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qxF "$MARK"; then
-      stop_pid "$name" "$pid"
-    fi
-    rm -f "$f"
+    # only if that pid is still a daemon we started (pids get reused)
+    if alive "$pid" && is_ours "$pid"; then pids+=("$pid"); fi
   done
+  stop_pids "${pids[@]}"
+  rm -f "$STATE_DIR"/slurmd.pid "$STATE_DIR"/slurmctld.pid "$STATE_DIR"/munged.pid
   # leftovers: slurmstepd, job processes or daemons whose pid file was lost
-  for p in $(marked_pids); do
-    log "stopping leftover $(cat /proc/$p/comm 2>/dev/null) (pid $p)"
-    stop_pid leftover "$p"
-  done
+  pids=($(marked_pids))
+  if [ ${#pids[@]} -gt 0 ]; then
+    for p in "${pids[@]}"; do log "stopping leftover $(cat /proc/$p/comm 2>/dev/null) (pid $p)"; done
+    stop_pids "${pids[@]}"
+  fi
   if [ -f "$STATE_DIR/munge_sockdir" ]; then
     rm -rf "$(cat "$STATE_DIR/munge_sockdir")"
     rm -f "$STATE_DIR/munge_sockdir"
@@ -149,10 +159,12 @@ trap on_exit EXIT
 trap 'exit 1' INT TERM HUP
 fail() { log "$*"; exit 1; }
 
-chmod 700 "$STATE_DIR"
+# munged wants every directory above its socket searchable by all (and not writable by others)
+chmod 755 "$STATE_DIR"
 rm -rf "$STATE_DIR/spool" "$STATE_DIR/statesave"
+rm -f "$STATE_DIR"/munged.log "$STATE_DIR"/slurmctld.log "$STATE_DIR"/slurmd.log   # tails on failure are this start's
 mkdir -p "$STATE_DIR/munge" "$STATE_DIR/spool" "$STATE_DIR/statesave"
-chmod 700 "$STATE_DIR/munge"
+chmod 755 "$STATE_DIR/munge"
 
 # ---- munge: own key, socket, pid, log, seed ----
 KEY=$STATE_DIR/munge/munge.key
@@ -164,7 +176,7 @@ chmod 400 "$KEY"
 rm -f "$STATE_DIR/munge_sockdir"
 if [ ${#STATE_DIR} -gt 80 ]; then
   d=$(mktemp -d /tmp/grainlab-munge.XXXXXX) || fail "mktemp failed"
-  chmod 700 "$d"
+  chmod 755 "$d"
   echo "$d" >"$STATE_DIR/munge_sockdir"
   log "STATE_DIR path too long for a unix socket; munge socket in $d"
 fi
@@ -249,6 +261,7 @@ InactiveLimit=0
 KillWait=5
 MinJobAge=300
 MaxArraySize=10001
+MailProg=/bin/true
 NodeName=$NODE NodeAddr=127.0.0.1 CPUs=$CPUS $TOPO RealMemory=$MEM State=UNKNOWN
 PartitionName=debug Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
 EOF
