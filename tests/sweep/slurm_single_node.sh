@@ -21,18 +21,19 @@ usage() { echo "usage: $0 start|stop STATE_DIR" >&2; exit 2; }
 cmd=$1
 [ -n "$2" ] || usage
 if [ "$cmd" = stop ] && [ ! -d "$2" ]; then exit 0; fi
+if [ "$cmd" = start ] && [ "$(id -u)" -ne 0 ]; then
+  die77 "needs root (SlurmUser=root, slurmd launches jobs; installing needs apt)"
+fi
 mkdir -p "$2" 2>/dev/null || { log "cannot create $2"; exit 1; }
 STATE_DIR=$(cd "$2" && pwd -P) || exit 1
 CONF=$STATE_DIR/slurm.conf
 MARK="GRAINLAB_SLURM_STATE_DIR=$STATE_DIR"   # in the environment of every daemon (and slurmstepd) we start
 
-# The munge socket lives under STATE_DIR unless the path is too long for a unix socket (108 bytes).
-munge_sock() {
-  if [ -f "$STATE_DIR/munge_sockdir" ]; then
-    echo "$(cat "$STATE_DIR/munge_sockdir")/munge.socket"
-  else
-    echo "$STATE_DIR/munge/munge.socket"
-  fi
+# The munge socket and slurmd's spool (it holds the steps' sockets, e.g. spool/vm_12.4294967291)
+# live under STATE_DIR unless its path is too long for unix sockets (108 bytes): then under a
+# short /tmp/grainlab-slurm.XXXXXX folder, named in STATE_DIR/short_dir.
+sock_base() {
+  if [ -f "$STATE_DIR/short_dir" ]; then cat "$STATE_DIR/short_dir"; else echo "$STATE_DIR"; fi
 }
 
 alive() { [ -n "${1:-}" ] && kill -0 "$1" 2>/dev/null; }
@@ -94,9 +95,9 @@ do_stop() {
     for p in "${pids[@]}"; do log "stopping leftover $(cat /proc/$p/comm 2>/dev/null) (pid $p)"; done
     stop_pids "${pids[@]}"
   fi
-  if [ -f "$STATE_DIR/munge_sockdir" ]; then
-    rm -rf "$(cat "$STATE_DIR/munge_sockdir")"
-    rm -f "$STATE_DIR/munge_sockdir"
+  if [ -f "$STATE_DIR/short_dir" ]; then
+    case $(cat "$STATE_DIR/short_dir") in /tmp/grainlab-slurm.*) rm -rf "$(cat "$STATE_DIR/short_dir")" ;; esac
+    rm -f "$STATE_DIR/short_dir"
   fi
   return 0
 }
@@ -173,14 +174,16 @@ if [ ! -s "$KEY" ]; then
     || dd if=/dev/urandom of="$KEY" bs=1024 count=1 status=none || fail "cannot create $KEY"
 fi
 chmod 400 "$KEY"
-rm -f "$STATE_DIR/munge_sockdir"
-if [ ${#STATE_DIR} -gt 80 ]; then
-  d=$(mktemp -d /tmp/grainlab-munge.XXXXXX) || fail "mktemp failed"
+rm -f "$STATE_DIR/short_dir"
+if [ ${#STATE_DIR} -gt 60 ]; then
+  d=$(mktemp -d /tmp/grainlab-slurm.XXXXXX) || fail "mktemp failed"
   chmod 755 "$d"
-  echo "$d" >"$STATE_DIR/munge_sockdir"
-  log "STATE_DIR path too long for a unix socket; munge socket in $d"
+  mkdir -p "$d/munge" "$d/spool" && chmod 755 "$d/munge"
+  echo "$d" >"$STATE_DIR/short_dir"
+  log "STATE_DIR path too long for unix sockets; munge socket and slurmd spool in $d"
 fi
-SOCK=$(munge_sock)
+SOCK=$(sock_base)/munge/munge.socket
+SPOOL=$(sock_base)/spool
 rm -f "$SOCK" "$SOCK.lock"
 env "$MARK" munged --socket="$SOCK" --key-file="$KEY" --pid-file="$STATE_DIR/munged.pid" \
   --log-file="$STATE_DIR/munged.log" --seed-file="$STATE_DIR/munge/munged.seed" >&2 \
@@ -237,7 +240,7 @@ AuthType=auth/munge
 CredType=cred/munge
 AuthInfo=socket=$SOCK
 StateSaveLocation=$STATE_DIR/statesave
-SlurmdSpoolDir=$STATE_DIR/spool
+SlurmdSpoolDir=$SPOOL
 SlurmctldPidFile=$STATE_DIR/slurmctld.pid
 SlurmdPidFile=$STATE_DIR/slurmd.pid
 SlurmctldLogFile=$STATE_DIR/slurmctld.log
