@@ -259,7 +259,7 @@ TEST(FieldSolvers, StatisticsPerCouplingAndResumeBetweenCouplings) {
 
 TEST(FieldSolvers, CouplingPastTheAcousticLimitStopsPisoNotTheDarcySolver) {
   // The lattice in water coupled every 10 us over 2 mm cells: acoustic Courant number 7.5.
-  // PISO at its default limit (1) stops at the first coupling with the fix; the Darcy
+  // PISO at its default limit (2) stops at the first coupling with the fix; the Darcy
   // solver has no acoustic limit (it neglects the fluid's inertia) and runs, its CVODE
   // steps far above the explicit diffusion limit.
   const fs::path csv = fs::temp_directory_path() / ("grainlab_settling_g_" + std::to_string(::getpid()) + ".csv");

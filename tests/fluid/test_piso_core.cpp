@@ -377,10 +377,10 @@ TEST(PisoCore, TimeStepAboveTheAcousticLimitThrowsNamingIt) {
   PisoCore core(o);
   core.initialise(m, s, 0.0);
   const double lim = core.max_time_step(m);
-  EXPECT_NEAR(lim, 0.01 * std::sqrt(o.C_f), 1e-15);  // h / c at u = 0
+  EXPECT_NEAR(lim, o.max_acoustic_courant * 0.01 * std::sqrt(o.C_f), 1e-15);  // 2 h / c at u = 0
   FluidCells out;
   EXPECT_NO_THROW(core.advance(m, s, lim, out));
-  const std::string msg = error_of([&] { core.advance(m, s, 2.5 * lim, out); });
+  const std::string msg = error_of([&] { core.advance(m, s, 1.25 * lim, out); });
   std::printf("guard: %s\n", msg.c_str());
   EXPECT_NE(msg.find("/stages/0/fluid: "), std::string::npos);
   EXPECT_NE(msg.find("acoustic limit"), std::string::npos);

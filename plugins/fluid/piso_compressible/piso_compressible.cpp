@@ -80,9 +80,11 @@ PluginInfo info() {
       P("max_courant", ParamType::Number, "1",
         "largest convective Courant number dt |u| / h a coupling interval may reach").def(1.0).min(0, true),
       P("max_acoustic_courant", ParamType::Number, "1",
-        "largest acoustic Courant number dt c / h (c = 1 / sqrt(C_f)): PISO's splitting is "
-        "accurate for sound up to about 1; above, pressure waves are damped, not resolved")
-          .def(1.0).min(0, true),
+        "largest acoustic Courant number dt c / h (c = 1 / sqrt(C_f)) of a coupling interval. "
+        "The stability map (docs/speed-accuracy.md) on the small undrained scene: u within 1 % "
+        "of the Darcy solver up to 3, wrong by 3x at 4 and by 150x at 10 with no other guard "
+        "tripping; the default keeps a factor 2 from the first failure")
+          .def(2.0).min(0, true),
       P("convection", ParamType::Bool, "", "keep the convective term of Eq. 17 (upwind, relative to the mesh)")
           .def(true),
       P("viscous", ParamType::Bool, "", "keep the viscous term div(a_f mu grad u) of Eq. 17").def(true),

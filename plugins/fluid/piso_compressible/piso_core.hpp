@@ -63,7 +63,7 @@ struct PisoOptions {
   double momentum_tolerance = 1e-10;  // the same for each velocity component
   int max_iterations = 2000;          // per linear solve
   double max_courant = 1.0;           // convective: dt <= max_courant h / |u|
-  double max_acoustic_courant = 1.0;  // dt <= max_acoustic_courant h / c
+  double max_acoustic_courant = 2.0;  // dt <= max_acoustic_courant h / c
   bool convection = true, viscous = true;
   BoxConditions faces;  // sealed unless drained
   std::string who = "fluid";  // JSON pointer of the component: prefixes every error

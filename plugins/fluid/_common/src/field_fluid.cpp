@@ -72,6 +72,11 @@ std::vector<ParamDecl> field_fluid_params() {
           .def("faces").choices({"faces", "mean"}),
       P("pressure_gradient_force", ParamType::Bool, "",
         "put -V grad p (Eq. 23) on the grains besides the drag").def(true),
+      P("max_drag_hold", ParamType::Number, "1",
+        "the longest coupling interval, as a multiple of the shortest drag relaxation m/c of a "
+        "grain: the drag is computed at a coupling and held until the next, which for a lone "
+        "grain is stable below 2 m/c (docs/speed-accuracy.md, the stability map)")
+          .def(1.0).min(0, true),
       P("lumped_margin", ParamType::Number, "1",
         "warn when the pore pressure evens out more than this many times faster than the "
         "loading strains the sample by 1 %: fluid/lumped_undrained would do (docs/time-scales.md)")
@@ -89,6 +94,7 @@ void FieldFluid::setup(Setup& s) {
   gradp_ = p.flag("pressure_gradient_force");
   walls_feel_mean_ = p.str("wall_pressure") == "mean";
   margin_ = p.num("lumped_margin");
+  drag_hold_ = p.num("max_drag_hold");
   const auto n = p.nums("cells");
   n_ = {int(n[0]), int(n[1]), int(n[2])};
   const std::string face = p.str("drained_face");
@@ -185,7 +191,7 @@ void FieldFluid::record(const SimState& s, Recorder& r, const std::string& group
 
 double FieldFluid::max_time_step(const SimState& s) const {
   if (!initialised_) return std::numeric_limits<double>::infinity();
-  return std::min(core_time_limit(coupling_->mesh()), coupling_->drag_time_limit(s.particles));
+  return std::min(core_time_limit(coupling_->mesh()), drag_hold_ * coupling_->drag_time_limit(s.particles));
 }
 
 std::vector<TimeScale> FieldFluid::time_scales(const SimState& s) const {
