@@ -12,4 +12,6 @@ if(TARGET grainlab_all_plugins)
 endif()
 install(TARGETS grainlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/apps/plot/grainlab_plot.py
+  ${PROJECT_SOURCE_DIR}/apps/plot/grainlab_compare.py ${PROJECT_SOURCE_DIR}/apps/plot/compare_inputs.py
+  ${PROJECT_SOURCE_DIR}/apps/plot/compare_metrics.py ${PROJECT_SOURCE_DIR}/apps/plot/compare_report.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/grainlab/plot OPTIONAL)

@@ -34,18 +34,31 @@ bool ends_with(const std::string& s, const std::string& t) {
   return s.size() >= t.size() && s.compare(s.size() - t.size(), t.size(), t) == 0;
 }
 
-// The plotting script: next to an installed grainlab first, else in the source tree.
-std::string plot_script() {
+// A plotting script (grainlab_plot.py, grainlab_compare.py): next to an installed grainlab
+// first, else in the source tree.
+std::string plot_script(const std::string& name) {
   std::vector<fs::path> candidates;
   boost::system::error_code ec;
   auto exe = boost::dll::program_location(ec);
-  if (!ec) candidates.push_back(fs::path(exe.string()).parent_path().parent_path() / "share/grainlab/plot/grainlab_plot.py");
-  candidates.push_back(fs::path(GRAINLAB_SOURCE_DIR) / "apps/plot/grainlab_plot.py");
+  if (!ec) candidates.push_back(fs::path(exe.string()).parent_path().parent_path() / "share/grainlab/plot" / name);
+  candidates.push_back(fs::path(GRAINLAB_SOURCE_DIR) / "apps/plot" / name);
   for (auto& c : candidates)
     if (fs::exists(c)) return c.string();
   std::string tried;
   for (auto& c : candidates) tried += "\n  " + c.string();
-  throw RunError("grainlab_plot.py not found; looked in:" + tried);
+  throw RunError(name + " not found; looked in:" + tried);
+}
+
+// Replaces this process by /usr/bin/python3 SCRIPT ARGS... (returns only on failure).
+[[noreturn]] void exec_python(const std::string& script, const std::vector<std::string>& script_args) {
+  std::vector<std::string> args = {"/usr/bin/python3", script};
+  args.insert(args.end(), script_args.begin(), script_args.end());
+  std::vector<char*> cargs;
+  for (auto& a : args) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  std::cout.flush();
+  execv(cargs[0], cargs.data());
+  throw RunError(std::string("cannot start /usr/bin/python3: ") + std::strerror(errno));
 }
 
 }  // namespace
@@ -57,7 +70,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string file, out_dir = "out", resume, in_path, out_path;
-  std::vector<std::string> sets, plot_files;
+  std::vector<std::string> sets, plot_files, compare_results;
+  std::string reference, labels;
   int threads = 0;
   bool quiet = false, as_json = false, as_markdown = false, print = false;
 
@@ -90,6 +104,12 @@ int main(int argc, char** argv) {
   auto* plot = app.add_subcommand("plot", "make PNG plots from results.h5 files");
   plot->add_option("files", plot_files, "results.h5 files")->required();
   plot->add_option("--out,-o", out_dir, "directory for the PNG files")->required();
+
+  auto* compare = app.add_subcommand("compare", "compare runs: curves, cost, error against a reference, Pareto chart");
+  compare->add_option("results", compare_results, "results.h5 files, run folders or sweep folders")->required();
+  compare->add_option("--out,-o", out_dir, "directory for index.html, its PNGs and compare.json")->required();
+  compare->add_option("--reference", reference, "reference variant: a results.h5 or folder path, or a label");
+  compare->add_option("--labels", labels, "one label per variant, comma-separated");
 
   try {
     app.parse(argc, argv);
@@ -128,17 +148,15 @@ int main(int argc, char** argv) {
       else if (ends_with(out_path, ".json")) write_text(out_path, to_json_text(doc));
       else throw InputError(out_path + ": unknown output type; use a .json or .xml file name");
     } else if (*plot) {
-      std::string script = plot_script();
-      std::vector<std::string> args = {"/usr/bin/python3", script};
-      args.insert(args.end(), plot_files.begin(), plot_files.end());
-      args.push_back("--out");
-      args.push_back(out_dir);
-      std::vector<char*> cargs;
-      for (auto& a : args) cargs.push_back(a.data());
-      cargs.push_back(nullptr);
-      std::cout.flush();
-      execv(cargs[0], cargs.data());
-      throw RunError(std::string("cannot start /usr/bin/python3: ") + std::strerror(errno));
+      std::vector<std::string> args = plot_files;
+      args.insert(args.end(), {"--out", out_dir});
+      exec_python(plot_script("grainlab_plot.py"), args);
+    } else if (*compare) {
+      std::vector<std::string> args = compare_results;
+      args.insert(args.end(), {"--out", out_dir});
+      if (!reference.empty()) args.insert(args.end(), {"--reference", reference});
+      if (!labels.empty()) args.insert(args.end(), {"--labels", labels});
+      exec_python(plot_script("grainlab_compare.py"), args);
     }
     return 0;
   } catch (const InputError& e) {

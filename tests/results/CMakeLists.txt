@@ -20,8 +20,16 @@ if(EXISTS ${GRAINLAB_SYSTEM_PYTHON})
             --writer $<TARGET_FILE:make_synthetic_results>
             --work ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
   set_tests_properties(results_plot_script PROPERTIES TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
+  # grainlab compare on synthetic results.h5 / sweep folders written by the test itself
+  # (h5py), also through the grainlab executable's `compare` subcommand.
+  add_test(NAME results_compare_script
+    COMMAND ${GRAINLAB_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare.py
+            --compare ${PROJECT_SOURCE_DIR}/apps/plot/grainlab_compare.py
+            --grainlab $<TARGET_FILE:grainlab>
+            --work ${CMAKE_CURRENT_BINARY_DIR}/compare_test)
+  set_tests_properties(results_compare_script PROPERTIES TIMEOUT 180 ENVIRONMENT "MPLBACKEND=Agg")
 else()
-  message(STATUS "results_plot_script test skipped: ${GRAINLAB_SYSTEM_PYTHON} not found")
+  message(STATUS "results_plot_script and results_compare_script tests skipped: ${GRAINLAB_SYSTEM_PYTHON} not found")
 endif()
 
 # ParaView's XDMF 3 reader on snapshots.xdmf, when ParaView is installed (optional).
