@@ -29,6 +29,7 @@ class Variant:
         self.config = None                # /meta/config_json, parsed
         self.label = None
         self.label_source = None          # "--labels", "changes", "config diff", "folder"
+        self.read_problem = None          # why a failed variant's results.h5 was not read
 
     # -- status -------------------------------------------------------------------
     def exit_code(self):
@@ -99,7 +100,13 @@ def read_all(variants):
             if v.failed():
                 continue
             raise InputProblem(f"{v.results}: no such file")
-        v.run = Run(v.results)
+        try:
+            v.run = Run(v.results)
+        except InputProblem as e:
+            if not v.failed():
+                raise
+            v.read_problem = str(e)  # a failed run's partial file: listed, not compared
+            continue
         try:
             v.config = json.loads(v.run.meta.get("config_json", "null"))
         except (TypeError, ValueError):
@@ -249,6 +256,7 @@ def find_reference(variants, manifests, option):
             raise InputProblem(f"--reference {option}: that variant "
                                f"{'failed' if v.failed() else 'has no curves'}")
         return v, f"--reference {option}"
+    passed_over = ""
     for root, manifest in manifests:
         label = manifest.get("reference")
         if label:
@@ -257,7 +265,11 @@ def find_reference(variants, manifests, option):
                      None)
             if v is not None and v in usable:
                 return v, f"the sweep manifest's reference ({os.path.join(root, 'sweep.json')})"
-    return finest(usable, variants)
+            why = "is not among the variants" if v is None else \
+                ("failed" if v.failed() else "has no curves")
+            passed_over += f" (the sweep manifest's reference {label} {why})"
+    ref, rule = finest(usable, variants)
+    return ref, rule + passed_over
 
 
 def _names(variants):

@@ -130,7 +130,9 @@ def _e(s):
 
 def status_text(v):
     if v.failed():
-        return f"<b>FAILED</b> (exit {v.exit_code()}): {_e(v.message())}"
+        extra = "" if v.run is not None else (f"; {v.read_problem}" if v.read_problem
+                                              else "; no results.h5")
+        return f"<b>FAILED</b> (exit {v.exit_code()}): {_e(v.message() + extra)}"
     if not v.has_curves():
         return "no curves" + (" (no results.h5)" if v.run is None else " (no /series/macro)")
     return "ok"
@@ -148,7 +150,8 @@ def write_html(path, report, variants, reference, written, notes):
         e, c = r["error"] or {}, r["cost"]
         name = f"<span class='ref'>{_e(v.label)} (reference)</span>" if v is reference else _e(v.label)
         cost_rows.append([name, _e(r["label_source"]), _e(v.results), status_text(v),
-                          fmt(c["wall_time"], " s"), _e(c["source"] or "-"),
+                          fmt(c["wall_time"], " s"),
+                          _e(c["source"] or "none (no /series/stages, no status.json)"),
                           fmt(c["time_per_step"], " s"), fmt(c["time_per_particle_step"], " s"),
                           fmt_pct(c["fluid_share"]),
                           fmt(c["fluid_wall_columns"], " s") + (f" ({fmt_pct(c['fluid_share_columns'])})"

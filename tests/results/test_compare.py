@@ -246,7 +246,8 @@ sw = f"{W}/sweep"
 entries = [("fluid=lumped,dt=fine", {"fluid": "lumped", "dt": "fine"}, 0, ""),
            ("fluid=lumped,dt=coarse", {"fluid": "lumped", "dt": "coarse"}, 0, ""),
            ("fluid=piso,dt=fine", {"fluid": "piso", "dt": "fine"}, 1, "run failed: blow-up at step 42"),
-           ("fluid=piso,dt=coarse", {"fluid": "piso", "dt": "coarse"}, 137, "killed by signal 9")]
+           ("fluid=piso,dt=coarse", {"fluid": "piso", "dt": "coarse"}, 137, "killed by signal 9"),
+           ("fluid=piso,dt=tiny", {"fluid": "piso", "dt": "tiny"}, 1, "run failed: disk full")]
 manifest = {"name": "syn", "reference": "fluid=lumped,dt=fine", "variants": []}
 for i, (label, changes, code, msg) in enumerate(entries):
     folder = f"v{i:02d}"
@@ -254,12 +255,13 @@ for i, (label, changes, code, msg) in enumerate(entries):
     os.makedirs(f"{sw}/{folder}")
     json.dump({"sweep": "syn", "index": i, "label": label, "changes": changes},
               open(f"{sw}/{folder}/variant.json", "w"))
-    json.dump({"exit_code": code, "wall_seconds": [120, 12, 3, 1][i], "max_rss_bytes": 5e8, "message": msg},
+    json.dump({"exit_code": code, "wall_seconds": [120, 12, 3, 1, 2][i], "max_rss_bytes": 5e8, "message": msg},
               open(f"{sw}/{folder}/status.json", "w"))
 # the finest dt_fraction is the failed v02: the manifest's reference must win over the rule
 write_run(f"{sw}/v00", config(), stages={"wall": [1, 30, 69]})
 write_run(f"{sw}/v01", config((("dem", "dt_fraction"), 0.2)), scale=1.1)        # no stages group
 write_run(f"{sw}/v02", config((("dem", "dt_fraction"), 0.05)), rows_to=0.0005)  # died consolidating
+open(f"{sw}/v04/results.h5", "w").write("truncated\n")                      # unreadable, failed
 json.dump(manifest, open(f"{sw}/sweep.json", "w"))
 out = f"{W}/cmp_sweep"
 rc, so, se = compare(sw, "--out", out)
@@ -277,11 +279,12 @@ if rc == 0:
            and near(v1["cost"]["peak_rss"], 5e8) and v1["cost"]["time_per_step"] is None,
            f"status.json fallback cost {v1['cost']}")
     expect(near(v1["error"]["err_peak_q"], 0.1), f"sweep err_peak_q {v1['error']}")
-    for label, code in (("fluid=piso,dt=fine", 1), ("fluid=piso,dt=coarse", 137)):
+    for label, code in (("fluid=piso,dt=fine", 1), ("fluid=piso,dt=coarse", 137), ("fluid=piso,dt=tiny", 1)):
         v = by[label]
         expect(v["failed"] and v["exit_code"] == code and not v["in_errors"] and not v["pareto"]
                and label in rep["pareto"]["left_out"], f"failed variant {label}: {v}")
-    expect("blow-up at step 42" in html and "killed by signal 9" in html and html.count("FAILED") >= 2,
+    expect("blow-up at step 42" in html and "killed by signal 9" in html and html.count("FAILED") >= 3
+           and "cannot read" in html,
            "index.html does not list the failed variants with their messages")
     expect(rep["pareto"]["front_labels"] == ["fluid=lumped,dt=coarse", "fluid=lumped,dt=fine"],
            f"sweep front {rep['pareto']['front_labels']}")
