@@ -176,7 +176,7 @@ def write_html(path, report, variants, reference, written, notes):
              "<h2>Cost</h2>",
              _table(["variant", "label from", "results", "status", "wall time", "from",
                      "time / step (shear)", "time / particle-step", "fluid share (stages)",
-                     "fluid couplings (fluid_&lt;id&gt; wall columns)", "peak memory"], cost_rows),
+                     "fluid couplings (fluid_<id> wall columns)", "peak memory"], cost_rows),
              "<p>Wall time: the sum of <code>/series/stages/wall_time</code>, else status.json "
              "<code>wall_seconds</code>. Time per step: <code>loop_time / stage_steps</code> of the "
              "shear stage; per particle-step: divided by its particles. Fluid share: "
@@ -194,7 +194,7 @@ def write_html(path, report, variants, reference, written, notes):
              "(the largest sampled q of each curve inside the common range), err = the largest of "
              "those present. Failed variants and variants without curves are excluded.</p>",
              "<h2>Pareto: error against cost</h2>",
-             "<p>Non-dominated (no other variant both cheaper and more accurate), cheapest first: "
+             "<p>Non-dominated (no other variant at least as cheap and as accurate and better in one), cheapest first: "
              + (", ".join(f"<b>{_e(x)}</b>" for x in front) or "none") + ".</p>",
              f"<p>Not in the chart (no cost or no error): "
              f"{_e(', '.join(report['pareto']['left_out']) or 'none')}. An error of exactly 0 is drawn "
