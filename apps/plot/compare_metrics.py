@@ -126,6 +126,7 @@ def cost(variant):
     run, status = variant.run, variant.status or {}
     c = {"source": None, "wall_time": None, "time_per_step": None, "time_per_particle_step": None,
          "fluid_share": None, "fluid_wall_columns": None, "fluid_share_columns": None,
+         "fluid_columns_over_fluid_time": None,
          "peak_rss": None}
     st = _stages(run)
     if st is not None and "wall_time" in st:
@@ -146,6 +147,8 @@ def cost(variant):
             c["fluid_wall_columns"] = cols
             if loop:
                 c["fluid_share_columns"] = cols / loop
+            if fluid:
+                c["fluid_columns_over_fluid_time"] = cols / fluid  # ~1: the two clocks agree
         if "peak_rss" in st:
             c["peak_rss"] = float(np.nanmax(st["peak_rss"]))
     if c["wall_time"] is None and status.get("wall_seconds") is not None:

@@ -128,6 +128,17 @@ def _e(s):
     return html.escape(str(s))
 
 
+def fluid_columns_text(c):
+    """The fluid_<id> wall columns' seconds, their share of the loop, their ratio to
+    fluid_time (the cross-check)."""
+    if c["fluid_wall_columns"] is None:
+        return "-"
+    extra = [fmt_pct(c["fluid_share_columns"])] if c["fluid_share_columns"] is not None else []
+    if c["fluid_columns_over_fluid_time"] is not None:
+        extra.append(f"{c['fluid_columns_over_fluid_time']:.3g} x fluid_time")
+    return fmt(c["fluid_wall_columns"], " s") + (f" ({', '.join(extra)})" if extra else "")
+
+
 def status_text(v):
     if v.failed():
         extra = "" if v.run is not None else (f"; {v.read_problem}" if v.read_problem
@@ -154,8 +165,7 @@ def write_html(path, report, variants, reference, written, notes):
                           _e(c["source"] or "none (no /series/stages, no status.json)"),
                           fmt(c["time_per_step"], " s"), fmt(c["time_per_particle_step"], " s"),
                           fmt_pct(c["fluid_share"]),
-                          fmt(c["fluid_wall_columns"], " s") + (f" ({fmt_pct(c['fluid_share_columns'])})"
-                                                                if c["fluid_share_columns"] is not None else ""),
+                          fluid_columns_text(c),
                           fmt_bytes(c["peak_rss"])])
         if r["in_errors"]:
             err_rows.append([name, fmt(e.get("err_q")), fmt(e.get("err_u")), fmt(e.get("err_peak_q")),

@@ -214,6 +214,7 @@ expect(rep["pareto"]["left_out"] == ["pore=lumped_undrained"], f"left out {rep['
 c = by["ref"]["cost"]
 for k, v in (("wall_time", 100.0), ("time_per_step", 6e-3), ("time_per_particle_step", 6e-6),
              ("fluid_share", 0.25), ("fluid_wall_columns", 15.0), ("fluid_share_columns", 0.25),
+             ("fluid_columns_over_fluid_time", 1.0),
              ("peak_rss", 3e8)):
     expect(near(c.get(k), v, 1e-9), f"ref cost {k} = {c.get(k)} vs {v}")
 expect(c["source"] == "/series/stages", f"ref cost source {c['source']}")
