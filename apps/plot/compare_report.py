@@ -27,8 +27,29 @@ def _style(k, variant, reference):
                 label=variant.label + (" (failed)" if variant.failed() else ""))
 
 
+def last_stage(run):
+    st = (run.series.get("macro") or {}).get("stage_index")
+    return float(np.nanmax(st)) if st is not None and len(st) else None
+
+
+def drawable(variants, reference, notes):
+    """Variants whose shear curves are drawn: all with curves, except a failed one that
+    stopped before the reference's shear stage (its last stage is not a shear)."""
+    shear = last_stage(reference.run)
+    out = []
+    for v in variants:
+        if not v.has_curves():
+            continue
+        if v.failed() and last_stage(v.run) != shear:
+            notes.append(f"curves of {v.label}: failed in stage_index {last_stage(v.run):g}, "
+                         f"before the shear (stage_index {shear:g}); not drawn")
+            continue
+        out.append(v)
+    return out
+
+
 def plot_curves(variants, reference, out, written, notes):
-    with_curves = [v for v in variants if v.has_curves()]
+    with_curves = drawable(variants, reference, notes)
     for column, ylabel, scale, name in CURVES:
         drawn = [(k, v, shear_curve(v.run, column)) for k, v in enumerate(with_curves)]
         drawn = [(k, v, c) for k, v, c in drawn if c is not None and len(c[0])]

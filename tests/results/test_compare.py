@@ -287,6 +287,8 @@ if rc == 0:
     expect("blow-up at step 42" in html and "killed by signal 9" in html and html.count("FAILED") >= 3
            and "cannot read" in html,
            "index.html does not list the failed variants with their messages")
+    expect("curves of fluid=piso,dt=fine: failed in stage_index 1" in html,
+           "the failed variant that stopped consolidating is not noted as left out of the curves")
     expect(rep["pareto"]["front_labels"] == ["fluid=lumped,dt=coarse", "fluid=lumped,dt=fine"],
            f"sweep front {rep['pareto']['front_labels']}")
 
