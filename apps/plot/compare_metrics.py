@@ -67,7 +67,7 @@ def errors(run, ref):
     scale = float(np.max(np.abs(qr)))
     if scale > 0:
         out["err_q"] = _rms(q - qr) / scale
-    peak, peak_r = _peak_in(cq, lo, hi), _peak_in(rq, lo, hi)
+    peak, peak_r = peak_in(cq, lo, hi), peak_in(rq, lo, hi)
     if peak_r:
         out.update(peak_q=peak, peak_q_ref=peak_r, err_peak_q=abs(peak - peak_r) / abs(peak_r))
     cu, ru = shear_curve(run, "u"), shear_curve(ref, "u")
@@ -86,12 +86,13 @@ def errors(run, ref):
     return out
 
 
-def _peak_in(curve, lo, hi):
-    """Largest sampled q of a curve inside [lo, hi] (its own samples, not the grid)."""
+def peak_in(curve, lo, hi):
+    """Largest q of a curve over [lo, hi], the curve being the linear interpolation of its
+    samples: the max of its samples inside and its values at both ends."""
     ea, q = curve
-    tol = 1e-12 * max(1.0, abs(hi))
-    inside = (ea >= lo - tol) & (ea <= hi + tol)
-    return float(np.max(q[inside])) if inside.any() else None
+    inside = (ea > lo) & (ea < hi)
+    ends = np.interp([lo, hi], ea, q)
+    return float(max(np.max(ends), np.max(q[inside]) if inside.any() else -np.inf))
 
 
 # ------------------------------------------------------------------------ cost
@@ -101,16 +102,20 @@ def _stages(run):
     return s if s and "stage_index" in s and len(s["stage_index"]) else None
 
 
-def shear_stage_rows(run):
-    """Rows of /series/stages of the shear stage (the macro series' last stage_index,
-    else the last stage listed); several rows when resumed processes each wrote one."""
-    st = _stages(run)
-    idx = st["stage_index"]
-    m = run.series.get("macro")
-    shear = float(np.nanmax(m["stage_index"])) if m and "stage_index" in m and len(m["stage_index"]) \
-        else float(idx[-1])
-    rows = idx == shear
-    return rows if rows.any() else idx == idx[-1]
+def last_stage(run):
+    """The last stage_index of /series/macro (the shear), or None."""
+    st = (run.series.get("macro") or {}).get("stage_index") if run is not None else None
+    return float(np.nanmax(st)) if st is not None and len(st) else None
+
+
+def shear_stage_rows(run, shear):
+    """Rows of /series/stages of stage `shear` (the reference's shear stage_index; None:
+    this run's own last macro stage, else the last stage listed); several rows when resumed
+    processes each wrote one. All False when the run never ended that stage."""
+    idx = _stages(run)["stage_index"]
+    if shear is None:
+        shear = last_stage(run)
+    return idx == (shear if shear is not None else idx[-1])
 
 
 def _col_sum(st, name, rows=None):
@@ -120,7 +125,7 @@ def _col_sum(st, name, rows=None):
     return float(np.nansum(v))
 
 
-def cost(variant):
+def cost(variant, shear=None):
     """Wall time, time per step and per particle-step, fluid share, peak memory
     (docs/compare.md); each value None when the files do not hold it."""
     run, status = variant.run, variant.status or {}
@@ -132,17 +137,17 @@ def cost(variant):
     if st is not None and "wall_time" in st:
         c["source"] = "/series/stages"
         c["wall_time"] = _col_sum(st, "wall_time")
-        rows = shear_stage_rows(run)
+        rows = shear_stage_rows(run, shear)
         loop, steps = _col_sum(st, "loop_time", rows), _col_sum(st, "stage_steps", rows)
         if loop is not None and steps:
             c["time_per_step"] = loop / steps
             parts = st["particles"][rows] if "particles" in st else None
-            if parts is not None and parts[-1] > 0:
+            if parts is not None and len(parts) and parts[-1] > 0:
                 c["time_per_particle_step"] = c["time_per_step"] / float(parts[-1])
         fluid = _col_sum(st, "fluid_time", rows)
         if fluid is not None and loop:
             c["fluid_share"] = fluid / loop
-        cols = fluid_wall_columns(run, rows)
+        cols = fluid_wall_columns(run, rows) if rows.any() else None
         if cols is not None:
             c["fluid_wall_columns"] = cols
             if loop:

@@ -8,7 +8,7 @@ import numpy as np
 import matplotlib.pyplot as plt
 
 from grainlab_plot import _save
-from compare_metrics import GRID_POINTS, fabric_curve, shear_curve
+from compare_metrics import GRID_POINTS, fabric_curve, last_stage, shear_curve
 
 CURVES = [("q", "deviator stress q (kPa)", 1e-3, "curve_q.png"),
           ("u", "excess pore pressure u (kPa)", 1e-3, "curve_u.png"),
@@ -25,11 +25,6 @@ def _style(k, variant, reference):
         return dict(color="black", lw=2.8, zorder=10, label=f"{variant.label} (reference)")
     return dict(color=f"C{k % 10}", lw=1.2, ls="--" if variant.failed() else "-",
                 label=variant.label + (" (failed)" if variant.failed() else ""))
-
-
-def last_stage(run):
-    st = (run.series.get("macro") or {}).get("stage_index")
-    return float(np.nanmax(st)) if st is not None and len(st) else None
 
 
 def drawable(variants, reference, notes):
@@ -222,7 +217,7 @@ def write_html(path, report, variants, reference, written, notes):
              f"{GRID_POINTS} evenly spaced axial strains spanning the strain range the two share. "
              "err_q = RMS(q - q_ref) / max|q_ref|, err_u = RMS(u - u_ref) / max|u_ref| (skipped when "
              "the reference has no u or u = 0), err_peak_q = |peak q - peak q_ref| / |peak q_ref| "
-             "(the largest sampled q of each curve inside the common range), err = the largest of "
+             "(the maximum of each interpolated curve over the common range), err = the largest of "
              "those present. Failed variants and variants without curves are excluded.</p>",
              "<h2>Pareto: error against cost</h2>",
              "<p>Non-dominated (no other variant at least as cheap and as accurate and better in one), cheapest first: "

@@ -43,7 +43,7 @@ def build_report(variants, reference, rule):
                      "exit_code": v.exit_code(), "message": v.message(), "failed": v.failed(),
                      "has_curves": v.has_curves(), "in_errors": in_errors,
                      "reference": v is reference,
-                     "cost": metrics.cost(v),
+                     "cost": metrics.cost(v, metrics.last_stage(reference.run)),
                      "error": metrics.errors(v.run, reference.run) if in_errors else None})
     chart = [i for i, r in enumerate(rows) if r["in_errors"] and r["cost"]["wall_time"] is not None
              and (r["error"] or {}).get("err") is not None]

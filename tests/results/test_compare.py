@@ -98,9 +98,10 @@ def write_group(f, name, cols):
         g[k] = np.asarray(v, dtype=float)
 
 
-def write_run(folder, cfg, scale=1.0, macro=True, stages=None, rows_to=None):
+def write_run(folder, cfg, scale=1.0, macro=True, stages=None, rows_to=None, stretch=1.0):
     """results.h5 in folder. stages: {"wall": [3 values], ...} or None; rows_to: keep only
-    the macro rows of axial strain <= rows_to (a run that died early)."""
+    the macro rows of axial strain <= rows_to (a run that died early); stretch: the shear
+    rows' strain increments times this (the same line q(eps_a), sampled elsewhere)."""
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, "results.h5")
     with h5py.File(path, "w") as f:
@@ -109,7 +110,7 @@ def write_run(folder, cfg, scale=1.0, macro=True, stages=None, rows_to=None):
         m.attrs["config_json"] = json.dumps(cfg)
         m.attrs["git_revision"] = "synthetic"
         if macro:
-            ea = np.concatenate([np.linspace(0, 0.001, 11)[:-1], 0.001 + 0.001 * np.arange(51)])
+            ea = np.concatenate([np.linspace(0, 0.001, 11)[:-1], 0.001 + 0.001 * stretch * np.arange(51)])
             st = np.where(np.arange(len(ea)) < 10, 1.0, 2.0)
             shear = st == 2
             x = np.where(shear, ea - 0.001, 0.0)
@@ -155,6 +156,8 @@ files = {
                           scale=1.3, stages={"wall": [1, 1, 3]}),
     "nomacro": write_run(f"{W}/nomacro", config((("components", "pore", "plugin"), "fluid/lumped_undrained")),
                          macro=False, stages={"wall": [1, 2, 3]}),
+    # the shear samples 1e-6 further apart: its last one lies just beyond the reference's end
+    "stretched": write_run(f"{W}/stretched", config(), stretch=1 + 1e-6),
     "every10": write_run(f"{W}/every10", config((("components", "pore", "every"), {"steps": 10})),
                          stages={"wall": [1, 2, 3]}),
 }
@@ -223,6 +226,15 @@ expect(not nm["has_curves"] and nm["error"] is None and near(nm["cost"]["wall_ti
        f"no-macro variant: {nm}")
 expect("no curves" in html, "index.html does not mark the no-curves variant")
 expect("pore=lumped_undrained" in html and "scaled13" in html, "index.html misses labels")
+
+# the same line sampled at other strains, one beyond the common range's end: the peaks
+# are the interpolated curves' maxima over the range, equal (a peak over the samples
+# inside alone would miss the end and be 2 % off)
+rc, so, se = compare(files["ref"], files["stretched"], "--out", f"{W}/cmp_stretched", "--reference", files["ref"])
+rep, by = load(f"{W}/cmp_stretched") if rc == 0 else ({}, {})
+e = by.get("stretched", {}).get("error") or {}
+expect(rc == 0 and e.get("err_peak_q", 1) < 1e-12 and e.get("err_q", 1) < 1e-12
+       and near(e.get("strain_hi"), 0.051), f"stretched sampling: rc {rc} {se} {e}")
 
 # ------------------------------------------------------------------ reference rules
 rc, so, se = compare(files["ref"], files["scaled"], "--out", f"{W}/cmp_rule_dt")
