@@ -23,8 +23,10 @@ FABRIC = [("a_r_d", "fabric $a^r_d$"), ("a_n_d", "normal force $a^n_d$"),
 def _style(k, variant, reference):
     if variant is reference:
         return dict(color="black", lw=2.8, zorder=10, label=f"{variant.label} (reference)")
-    return dict(color=f"C{k % 10}", lw=1.2, ls="--" if variant.failed() else "-",
-                label=variant.label + (" (failed)" if variant.failed() else ""))
+    if variant.failed():  # dashed, with markers: a partial curve may be a single row
+        return dict(color=f"C{k % 10}", lw=1.2, ls="--", marker="x", ms=5,
+                    label=variant.label + " (failed)")
+    return dict(color=f"C{k % 10}", lw=1.2, label=variant.label)
 
 
 def drawable(variants, reference, notes):
