@@ -181,6 +181,9 @@ void FieldFluid::record(const SimState& s, Recorder& r, const std::string& group
   row.emplace_back("u", mean_p_);
   row.emplace_back("pore_pressure_spread", FieldCoupling::pressure_spread(cells_));
   row.emplace_back("fluid_mass", core_fluid_mass());
+  // The shortest drag relaxation m/c of a grain at this coupling (s; the drag-hold guard's
+  // unit, max_drag_hold): what the stability map divides the coupling interval by.
+  row.emplace_back("drag_relaxation", coupling_->drag_time_limit(s.particles));
   // Wall time of this coupling's parts (s): the grains to cells (mesh, overlap table,
   // drag law), the solver, the cells back to the grains. Not bitwise reproducible.
   row.emplace_back("wall_gather", wall_[0]);
