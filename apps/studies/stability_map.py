@@ -79,7 +79,8 @@ def end_u(h5):
 
 
 def dem_bounds(shared_h5):
-    """2/omega over the last snapshot's contacts, in units of the Rayleigh step of the
+    """2/omega over the contacts of the consolidated packing (the snapshot at the end of the
+    stage before the shear), in units of the Rayleigh step of the
     smallest grain (normal Hertz springs only, undamped: tangential springs, rolling and
     damping shift the real limit)."""
     cfg = config(shared_h5)
@@ -88,7 +89,8 @@ def dem_bounds(shared_h5):
     G = E / (2 * (1 + nu))
     with h5py.File(shared_h5, "r") as f:
         snaps = sorted(f["snapshots"])
-        s = f["snapshots"][snaps[-1]]
+        labels = [f["snapshots"][k].attrs.get("label", "") for k in snaps]
+        s = f["snapshots"][snaps[labels.index("consolidate")] if "consolidate" in labels else snaps[-1]]
         x, r, nodes = s["position"][...], s["radius"][...], s["contacts/nodes"][...]
     m = rho * 4.0 / 3.0 * math.pi * r ** 3
     i, j = nodes[:, 0], nodes[:, 1]
@@ -250,9 +252,12 @@ def main(argv):
         man, kind, rows = classify(folder, a.tolerance)
         maps.append((kind, rows))
         report[kind] = rows
-        shared = os.path.join(folder, "shared", "results.h5")
-        if kind == "dem" and os.path.exists(shared):
-            bounds = dem_bounds(shared)
+        # the DEM's bounds from the packing of the variant with the smallest step that ran
+        ran = [r for r in rows if r["state"] == "ran" and r["x"] is not None]
+        if kind == "dem" and ran:
+            first = min(ran, key=lambda r: r["x"])
+            v = next(v for v in read_json(os.path.join(folder, "sweep.json"))["variants"] if v["label"] == first["label"])
+            bounds = dem_bounds(os.path.join(folder, v["folder"], "results.h5"))
             report["dem_bounds"] = bounds
     order = {"dem": 0, "piso": 1, "drag": 2, "cvode": 3}
     maps.sort(key=lambda m: order[m[0]])

@@ -1,14 +1,28 @@
 #pragma once
 // Runs a resolved experiment: builds the scene and the components, then the stages in order.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "grainlab/component.hpp"
 #include "grainlab/params.hpp"
 
 namespace grainlab {
 
 class Registry;
+
+// What a stage's start says about the scene, for `grainlab advise`: its time scales, the
+// components' verdicts on them (lines that begin with "advice: " inform, the others warn)
+// and the guards that would stop it (a time step or coupling interval past its limit).
+struct StageProbe {
+  std::size_t index = 0;
+  std::string stage;
+  std::size_t particles = 0;
+  std::vector<TimeScale> scales;
+  std::vector<std::string> verdicts;  // "<component id> (<plugin>): <line>"
+  std::vector<std::string> unstable;  // the guards' messages
+};
 
 struct RunOptions {
   std::string out_dir = "out";
@@ -18,6 +32,11 @@ struct RunOptions {
   // Mid-stage checkpoints at these run steps ("on request"; SIGUSR1 asks for one too, and
   // Ctrl-C writes one before it stops). Resuming from one continues the stage.
   std::vector<std::int64_t> checkpoint_at_steps;
+  // Probe: every stage is set up and judged (on_probe called with it) but takes no step;
+  // a guard that would stop the run is reported instead of thrown. Without --resume the
+  // later stages are judged on the generated packing, not on the consolidated one.
+  bool probe_only = false;
+  std::function<void(const StageProbe&)> on_probe;
 };
 
 // Throws InputError (bad input, exit 2) or RunError (run failure, exit 1).

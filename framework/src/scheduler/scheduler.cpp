@@ -146,11 +146,26 @@ json plugins_json(const std::vector<Instance>& inst, const Registry& reg) {
 // logged, stored under /time_scales/<stage> (one attribute a scale, in s), and each
 // component's verdict on them printed as a warning even in a quiet run.
 template <class Log>
+// The stage's time scales (logged, and stored in results.h5) and the components' verdicts
+// on them: a verdict beginning with "advice: " is logged, any other printed as a warning.
 void report_time_scales(const std::vector<Instance*>& active,
                         const std::vector<TimeStepEstimate>& critical, const SimState& s,
-                        Recorder& rec, const Log& log, bool quiet) {
+                        Recorder& rec, const Log& log, bool quiet, StageProbe& probe) {
   std::vector<TimeScale> all;
   if (s.dt > 0) all.push_back({"dem.time_step", s.dt, "the DEM time step of the stage"});
+  // A fluid's coupling interval, when it is a number of steps or a time: what its own
+  // verdict weighs against its limits (acoustic, drag relaxation).
+  for (const Instance* c : active)
+    if (dynamic_cast<const FluidSolver*>(c->obj.get())) {
+      if (c->interval.kind == Interval::Steps && s.dt > 0)
+        all.push_back({"fluid.coupling_interval", c->interval.every * s.dt,
+                       c->pointer + "/every/steps = " + std::to_string(std::int64_t(c->interval.every)) +
+                           " steps of dt"});
+      else if (c->interval.kind == Interval::None && s.dt > 0)
+        all.push_back({"fluid.coupling_interval", s.dt, "every step"});
+      else if (c->interval.kind == Interval::Time)
+        all.push_back({"fluid.coupling_interval", c->interval.every, c->pointer + "/every/time"});
+    }
   for (const auto& e : critical)  // the contact models' estimates, named as they name them
     all.push_back({"dem.critical_step." + e.name, e.dt, e.name + " critical time step of the contact model"});
   for (const Instance* c : active)
@@ -168,10 +183,16 @@ void report_time_scales(const std::vector<Instance*>& active,
   for (const Instance* c : active)
     for (const auto& w : c->obj->assess(all)) {
       const std::string line = c->id + " (" + c->plugin + "): " + w;
+      probe.verdicts.push_back(line);
+      if (w.rfind("advice: ", 0) == 0) {
+        log("stage '" + s.stage + "': " + line);
+        continue;
+      }
       if (!quiet) std::cerr << "[grainlab] warning: stage '" << s.stage << "': " << line << "\n";
       warnings += (warnings.empty() ? "" : "\n") + line;
     }
   if (!all.empty() || !warnings.empty()) rec.attribute(group, "warnings", warnings);
+  probe.scales = all;
 }
 
 // Every component's step limit at the stage's start: a fluid's against its coupling
@@ -330,6 +351,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     const json& st = stages[si];
     const std::string sptr = "/stages/" + std::to_string(si);
     const auto stage_wall0 = std::chrono::steady_clock::now();
+    StageProbe probe;
+    probe.index = si;
+    probe.stage = st.at("name").get<std::string>();
     s.stage = st.at("name").get<std::string>();
     const bool continuing = resume_mid_stage && si == first_stage;  // resumed inside it
     s.stage_step = continuing ? resume_ckpt.at("stage_step").get<std::int64_t>() : 0;
@@ -400,13 +424,15 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       log(o.str());
       if (e.dt > 0 && s.dt > dt_safety * e.dt && !allow_unsafe) {
         std::ostringstream err;
+        const bool probing = opt.probe_only;
         err << (auto_dt ? "/dem/dt_fraction: dt = " : "/dem/dt: ") << s.dt << " s is above "
             << dt_safety << " x the " << e.name << " critical time step (" << e.dt
             << " s) of stage '" << s.stage << "'; use ";
         if (auto_dt) err << "a dt_fraction <= " << dt_safety;
         else err << "dt <= " << dt_safety * e.dt << " s";
         err << ", or set /dem/allow_unsafe_dt to true to run anyway";
-        throw InputError(err.str());
+        if (probing) probe.unstable.push_back(err.str());
+        else throw InputError(err.str());
       }
     }
 
@@ -417,7 +443,21 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       s.metrics.set_writer(c->id);
       c->obj->stage_begin(s);
     }
-    report_time_scales(active, critical, s, rec, log, opt.quiet);
+    report_time_scales(active, critical, s, rec, log, opt.quiet, probe);
+    if (opt.probe_only) {
+      try {
+        check_component_limits(active, s, auto_dt);
+      } catch (const InputError& e) {
+        for (const auto& m : e.messages) probe.unstable.push_back(m);
+      }
+      probe.particles = s.particles.size();
+      if (opt.on_probe) opt.on_probe(probe);
+      for (Instance* c : active) {
+        s.metrics.set_writer(c->id);
+        c->obj->stage_end(s);
+      }
+      continue;  // no step: the next stage is judged on this one's start state
+    }
     check_component_limits(active, s, auto_dt);
     const auto cond = detail::parse_end_condition(st.at("until"), sptr + "/until");
     const std::int64_t max_steps = st.value("max_steps", std::int64_t(-1));
@@ -605,7 +645,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
   }
   rec.flush();
   // The last line: throughput of the stepping loops (output and set-up excluded).
-  std::printf("particle-steps/s: %.4g\n", loop_seconds > 0 ? particle_steps / loop_seconds : 0.0);
+  if (!opt.probe_only)
+    std::printf("particle-steps/s: %.4g\n", loop_seconds > 0 ? particle_steps / loop_seconds : 0.0);
   std::fflush(stdout);
 }
 
