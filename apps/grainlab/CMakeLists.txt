@@ -1,6 +1,8 @@
 # The grainlab executable (bin/grainlab in the build tree and the install prefix).
-add_executable(grainlab main.cpp listing.cpp)
-target_link_libraries(grainlab PRIVATE grainlab_core CLI11::CLI11)
+add_executable(grainlab main.cpp listing.cpp sweep_command.cpp sweep_files.cpp sweep_runner.cpp
+  sweep_summary.cpp results_peek.cpp slurm_submit.cpp)
+target_link_libraries(grainlab PRIVATE grainlab_core CLI11::CLI11 ${HDF5_C_LIBRARIES})
+target_include_directories(grainlab SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_options(grainlab PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(grainlab PRIVATE GRAINLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(grainlab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin

@@ -14,9 +14,11 @@
 #include <grainlab/experiment.hpp>
 #include <grainlab/registry.hpp>
 #include <grainlab/scheduler.hpp>
+#include <grainlab/sweep.hpp>
 #include <grainlab/version.hpp>
 
 #include "listing.hpp"
+#include "sweep_command.hpp"
 
 namespace fs = std::filesystem;
 using namespace grainlab;
@@ -77,6 +79,9 @@ int main(int argc, char** argv) {
   validate->add_option("--set,-s", sets, "override a value: /json/pointer=value (repeatable)");
   validate->add_flag("--print", print, "print the resolved document (defaults filled) as JSON");
 
+  cli::SweepArgs sweep_args;
+  cli::add_sweep_commands(app, sweep_args);
+
   auto* plugins = app.add_subcommand("plugins", "list the plugins found and their parameters");
   auto* j = plugins->add_flag("--json", as_json, "JSON array, one object per plugin");
   plugins->add_flag("--markdown", as_markdown, "Markdown (docs/plugins.md)")->excludes(j);
@@ -101,6 +106,9 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       const Registry& reg = default_registry();
+      if (load_document(file).contains("sweep"))
+        throw InputError(file + ": /sweep: this document declares a sweep; run its variants with `grainlab sweep " +
+                         file + "`, or remove /sweep to run the base document");
       json doc = resolve_experiment(file, sets, reg);
       RunOptions opt;
       opt.out_dir = out_dir;
@@ -109,6 +117,15 @@ int main(int argc, char** argv) {
       opt.checkpoint_at_steps = checkpoint_at;
       opt.quiet = quiet;
       run_experiment(doc, reg, opt);
+    } else if (*sweep_args.sweep) {
+      return cli::run_sweep_command(sweep_args, default_registry());
+    } else if (*sweep_args.task) {
+      return cli::run_sweep_task(sweep_args);
+    } else if (*validate && load_document(file).contains("sweep")) {
+      Sweep sw = resolve_sweep(file, sets, default_registry());
+      std::string labels;
+      for (auto& v : sw.variants) labels += (labels.empty() ? "" : "; ") + v.label;
+      std::cout << file << ": valid sweep (" << sw.variants.size() << " variants: " << labels << ")\n";
     } else if (*validate) {
       json doc = resolve_experiment(file, sets, default_registry());
       if (print) std::cout << to_json_text(doc);

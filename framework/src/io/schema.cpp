@@ -120,6 +120,36 @@ json stage_schema() {
              {"name", "components", "until"});
 }
 
+// The sweep block (docs/sweeps.md): the validator checks labels, ids and pointers.
+json sweep_schema() {
+  json axis = obj({{"name", {{"type", "string"}, {"minLength", 1}, {"description", "axis name, used in variant labels"}}},
+                   {"pointer", str("a JSON pointer into the document (its parent must exist), set like --set")},
+                   {"component", str("a component id: with param, the value goes to params[param]; without, "
+                                     "the value {plugin, params, uses, every} replaces the component's plugin and params")},
+                   {"param", str("a parameter of the component")},
+                   {"values", {{"type", "array"}, {"minItems", 1}, {"description", "one per variant along this axis"}}},
+                   {"labels", {{"type", "array"}, {"items", {{"type", "string"}, {"minLength", 1}}}, {"uniqueItems", true},
+                               {"description", "one per value; default: plugin name after '/', number text, string, "
+                                               "arrays joined with x"}}}},
+                  {"name", "values"});
+  axis["oneOf"] = {{{"required", {"pointer"}}}, {{"required", {"component"}}}};
+  axis["dependencies"] = {{"param", {"component"}}};
+  json slurm = obj({{"partition", str("sbatch --partition")},
+                    {"time", str("sbatch --time, e.g. 00:30:00")},
+                    {"cpus_per_task", {{"type", "integer"}, {"minimum", 1}, {"description", "sbatch --cpus-per-task; the run's threads"}}},
+                    {"mem", str("sbatch --mem, e.g. 2G")},
+                    {"extra", {{"type", "array"}, {"items", {{"type", "string"}}}, {"description", "more #SBATCH arguments"}}}});
+  return obj({{"name", str("sweep name; default: the experiment name")},
+              {"combine", with_default({{"enum", {"grid", "zip"}}, {"description", "grid: cartesian product; zip: axes of equal length taken together"}}, "grid")},
+              {"axes", {{"type", "array"}, {"items", axis}, {"minItems", 1}}},
+              {"reference", {{"type", "object"}, {"additionalProperties", {{"type", "string"}}},
+                             {"description", "axis name -> value label of the variant the others are compared against"}}},
+              {"jobs", {{"type", "integer"}, {"minimum", 1}, {"description", "local pool size"}}},
+              {"threads", {{"type", "integer"}, {"minimum", 0}, {"description", "OpenMP threads per variant"}}},
+              {"slurm", slurm}},
+             {"axes"});
+}
+
 }  // namespace
 
 json experiment_schema(const Registry& reg) {
@@ -136,7 +166,8 @@ json experiment_schema(const Registry& reg) {
                   {"dem", dem_schema()},
                   {"components", {{"type", "array"}, {"items", component_schema(reg)}}},
                   {"stages", {{"type", "array"}, {"items", stage_schema()}, {"minItems", 1}}},
-                  {"outputs", with_default(outputs, json::object())}},
+                  {"outputs", with_default(outputs, json::object())},
+                  {"sweep", sweep_schema()}},
                  {"experiment", "materials", "dem", "components", "stages"});
   json schema = {{"$schema", "http://json-schema.org/draft-07/schema#"},
                  {"title", "grainlab experiment graph"},

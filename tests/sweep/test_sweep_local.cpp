@@ -1,0 +1,209 @@
+// `grainlab sweep` with the local pool on the tiny undrained scene (tiny_drag_fluid.json:
+// 2 field solvers x 2 drag laws): every variant runs and differs where physics says it must;
+// a rerun skips what is done and reruns what is missing or failed; an interrupted sweep
+// resumes with only the unfinished variants. Also: run refuses a sweep document, validate
+// checks every variant, --dry-run runs nothing, --status reports.
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <grainlab/params.hpp>
+#include <thread>
+
+#include "../results/h5_read.hpp"
+
+namespace fs = std::filesystem;
+using grainlab::json;
+
+extern char** environ;
+
+namespace {
+
+const std::string kExe = GRAINLAB_BINARY_DIR "/bin/grainlab";
+const std::string kDoc = GRAINLAB_SOURCE_DIR "/tests/sweep/tiny_drag_fluid.json";
+const std::string kCsv = " --set /components/0/params/file=" GRAINLAB_SOURCE_DIR "/tests/sweep/tiny_lattice.csv";
+const char* kFolders[4] = {"000_fluid=piso_compressible-drag=gidaspow", "001_fluid=piso_compressible-drag=ergun",
+                           "002_fluid=cvode_compressible-drag=gidaspow", "003_fluid=cvode_compressible-drag=ergun"};
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result cli(const std::string& args) {
+  FILE* p = popen((kExe + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+fs::path fresh(const std::string& tag) {
+  fs::path p = fs::path(GRAINLAB_BINARY_DIR) / "tests/sweep" / ("work_" + tag);
+  fs::remove_all(p);
+  return p;
+}
+
+std::string sweep_args(const fs::path& out, int jobs) {
+  return "sweep " + kDoc + kCsv + " --out " + out.string() + " --jobs " + std::to_string(jobs) + " --threads 1";
+}
+
+// Mean vertical velocity of the grains in the last snapshot of a results.h5.
+double mean_vz(const fs::path& h5) {
+  rt::File f(h5.string());
+  std::string last;
+  for (int i = 0; i < 100; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/snapshots/%05d", i);
+    if (rt::exists(f.id, name)) last = name;
+  }
+  if (last.empty()) return NAN;
+  auto v = rt::read<double>(f.id, last + "/velocity");  // n x 3
+  double s = 0;
+  for (std::size_t i = 2; i < v.size(); i += 3) s += v[i];
+  return s / double(v.size() / 3);
+}
+
+fs::file_time_type mtime(const fs::path& p) { return fs::last_write_time(p); }
+
+#define EXPECT_HAS(text, part) EXPECT_NE((text).find(part), std::string::npos) << (text)
+
+}  // namespace
+
+TEST(SweepLocal, DocumentChecksAndDryRun) {
+  auto r = cli("run " + kDoc + " --out " + fresh("refused").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_HAS(r.out, "/sweep: this document declares a sweep; run its variants with `grainlab sweep");
+  r = cli("validate " + kDoc + kCsv);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_HAS(r.out, "valid sweep (4 variants: fluid=piso_compressible,drag=gidaspow; ");
+  r = cli("validate " + kDoc + kCsv + " --set /sweep/axes/1/values/1/plugin=drag/nope");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_HAS(r.out, kDoc + ": /sweep/axes/1/values/1/plugin:");
+  const fs::path dry = fresh("dry");
+  r = cli(sweep_args(dry, 2) + " --dry-run");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_HAS(r.out, kFolders[3]);
+  const json m = read_json(dry / "sweep.json");
+  EXPECT_EQ(m["variants"].size(), 4u);
+  EXPECT_EQ(m["reference"], "fluid=cvode_compressible,drag=gidaspow");
+  const json v = read_json(dry / kFolders[1] / "experiment.json");
+  EXPECT_EQ(v["experiment"], "tiny_drag_fluid[fluid=piso_compressible,drag=ergun]");
+  EXPECT_FALSE(v.contains("sweep"));
+  EXPECT_EQ(read_json(dry / kFolders[1] / "variant.json")["changes"], json({{"fluid", "piso_compressible"}, {"drag", "ergun"}}));
+  EXPECT_FALSE(fs::exists(dry / kFolders[0] / "results.h5"));
+  r = cli("sweep " + dry.string() + " --status");
+  EXPECT_EQ(r.code, 3) << r.out;  // nothing ran: all pending
+  EXPECT_HAS(r.out, "pending/running");
+}
+
+TEST(SweepLocal, RunsEveryVariantThenResumesOnlyWhatIsNotDone) {
+  const fs::path out = fresh("pool");
+  auto t0 = std::chrono::steady_clock::now();
+  auto r = cli(sweep_args(out, 2));
+  const double first = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("first sweep: %.1f s\n%s", first, r.out.c_str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json sum = read_json(out / "summary.json");
+  ASSERT_EQ(sum["variants"].size(), 4u);
+  double vz[4];
+  for (int i = 0; i < 4; ++i) {
+    const json& row = sum["variants"][i];
+    const json st = read_json(out / kFolders[i] / "status.json");
+    EXPECT_EQ(st["exit_code"], 0) << kFolders[i];
+    EXPECT_GT(st["max_rss_bytes"].get<double>(), 1e6);
+    EXPECT_EQ(st["doc_hash"], read_json(out / "sweep.json")["variants"][i]["doc_hash"]);
+    EXPECT_EQ(row["state"], "done");
+    EXPECT_EQ(row["steps"], 400);
+    for (const char* k : {"axial_strain", "q", "u"}) EXPECT_TRUE(row["end"].contains(k)) << row.dump();
+    // 400 steps of 2 us at 20 /s: axial strain 0.016 whatever the fluid (walls prescribed)
+    EXPECT_NEAR(row["end"]["axial_strain"].get<double>(), 0.016, 0.016 * 0.05) << row.dump();
+    vz[i] = mean_vz(out / kFolders[i] / "results.h5");
+  }
+  std::printf("mean vz after 400 steps (m/s): piso gidaspow %.6g, piso ergun %.6g, cvode gidaspow %.6g, cvode ergun %.6g\n",
+              vz[0], vz[1], vz[2], vz[3]);
+  // At a fluid fraction of 0.89 Gidaspow is Wen-Yu, far weaker than Ergun's dense-bed law:
+  // the grains (falling at 5 cm/s into a sealed cell) are braked less. Both field solvers
+  // see the same: the drag law changes the result by more than 1 % of the start speed.
+  for (int f : {0, 2}) {
+    EXPECT_LT(vz[f], vz[f + 1] - 5e-4) << "Wen-Yu (Gidaspow) should brake less than Ergun";
+  }
+
+  // Resume: variant 0 has no status, variant 1 failed; 2 and 3 are done and stay untouched.
+  fs::remove(out / kFolders[0] / "status.json");
+  json st1 = read_json(out / kFolders[1] / "status.json");
+  st1["exit_code"] = 1;
+  std::ofstream(out / kFolders[1] / "status.json") << st1.dump();
+  const auto m2 = mtime(out / kFolders[2] / "results.h5"), m3 = mtime(out / kFolders[3] / "results.h5");
+  const auto m0 = mtime(out / kFolders[0] / "results.h5");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  r = cli(sweep_args(out, 2));
+  std::printf("resumed sweep:\n%s", r.out.c_str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_HAS(r.out, "fluid=cvode_compressible,drag=gidaspow: done, skipped");
+  EXPECT_HAS(r.out, "fluid=cvode_compressible,drag=ergun: done, skipped");
+  EXPECT_HAS(r.out, "fluid=piso_compressible,drag=gidaspow: done in");
+  EXPECT_HAS(r.out, "fluid=piso_compressible,drag=ergun: done in");
+  EXPECT_EQ(mtime(out / kFolders[2] / "results.h5"), m2);
+  EXPECT_EQ(mtime(out / kFolders[3] / "results.h5"), m3);
+  EXPECT_NE(mtime(out / kFolders[0] / "results.h5"), m0);
+  EXPECT_EQ(read_json(out / kFolders[1] / "status.json")["exit_code"], 0);
+  // the rerun reproduces the first run (same document, one thread)
+  EXPECT_EQ(read_json(out / "summary.json")["variants"][1]["end"], sum["variants"][1]["end"]);
+  r = cli("sweep " + out.string() + " --status");
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST(SweepLocal, AnInterruptedSweepResumesWithTheUnfinishedVariants) {
+  const fs::path out = fresh("interrupt");
+  fs::create_directories(out);
+  const std::string log = (out.parent_path() / "interrupt_log.txt").string();
+  std::string cmd = kExe + " " + sweep_args(out, 1) + " > " + log + " 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", nullptr, nullptr};
+  std::string exec_cmd = "exec " + cmd;
+  argv[2] = exec_cmd.c_str();
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  const fs::path first_status = out / kFolders[0] / "status.json";
+  for (int i = 0; i < 600 && !fs::exists(first_status); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(first_status)) << "the first variant did not finish in 30 s";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the second one is running
+  ::kill(pid, SIGINT);
+  int wst = 0;
+  ::waitpid(pid, &wst, 0);
+  std::ifstream lf(log);
+  std::string text((std::istreambuf_iterator<char>(lf)), {});
+  std::printf("interrupted sweep:\n%s", text.c_str());
+  ASSERT_TRUE(WIFEXITED(wst));
+  EXPECT_EQ(WEXITSTATUS(wst), 1);
+  EXPECT_HAS(text, "interrupted");
+  EXPECT_EQ(read_json(first_status)["exit_code"], 0);
+  int done = 0;
+  for (int i = 1; i < 4; ++i) {
+    const fs::path st = out / kFolders[i] / "status.json";
+    if (fs::exists(st) && read_json(st)["exit_code"] == 0) ++done;
+  }
+  EXPECT_EQ(done, 0) << "only the first variant should be done";
+  EXPECT_FALSE(fs::exists(out / kFolders[3] / "status.json"));  // never started
+  const auto m0 = mtime(out / kFolders[0] / "results.h5");
+  auto r = cli(sweep_args(out, 2));
+  std::printf("resumed:\n%s", r.out.c_str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_HAS(r.out, "fluid=piso_compressible,drag=gidaspow: done, skipped");
+  for (const char* l : {"fluid=piso_compressible,drag=ergun: done in", "fluid=cvode_compressible,drag=gidaspow: done in",
+                        "fluid=cvode_compressible,drag=ergun: done in"})
+    EXPECT_HAS(r.out, l);
+  EXPECT_EQ(mtime(out / kFolders[0] / "results.h5"), m0);
+}
