@@ -116,7 +116,7 @@ void add_sweep_commands(CLI::App& app, SweepArgs& a) {
       ->needs(slurm)
       ->check(CLI::PositiveNumber);
   s->add_option("--mem", a.slurm_flags.mem, "sbatch --mem, e.g. 2G")->needs(slurm);
-  s->add_option("--sbatch-arg", a.slurm_flags.extra, "one more #SBATCH argument, e.g. --account=x (repeatable)")
+  s->add_option("--sbatch-arg", a.slurm_flags.extra, "one more #SBATCH argument, written as --sbatch-arg=--account=x (repeatable)")
       ->needs(slurm);
   s->add_flag("--wait", a.wait, "with --slurm: poll squeue every 2 s until the job has left the queue, then summarize")
       ->needs(slurm);
