@@ -18,6 +18,7 @@
 #include <grainlab/version.hpp>
 
 #include "listing.hpp"
+#include "advise_command.hpp"
 #include "sweep_command.hpp"
 
 namespace fs = std::filesystem;
@@ -95,6 +96,8 @@ int main(int argc, char** argv) {
 
   cli::SweepArgs sweep_args;
   cli::add_sweep_commands(app, sweep_args);
+  cli::AdviseArgs advise_args;
+  cli::add_advise_command(app, advise_args);
 
   auto* plugins = app.add_subcommand("plugins", "list the plugins found and their parameters");
   auto* j = plugins->add_flag("--json", as_json, "JSON array, one object per plugin");
@@ -137,6 +140,8 @@ int main(int argc, char** argv) {
       opt.checkpoint_at_steps = checkpoint_at;
       opt.quiet = quiet;
       run_experiment(doc, reg, opt);
+    } else if (*advise_args.command) {
+      return cli::run_advise_command(advise_args, default_registry());
     } else if (*sweep_args.sweep) {
       return cli::run_sweep_command(sweep_args, default_registry());
     } else if (*sweep_args.task) {

@@ -23,3 +23,6 @@ target_include_directories(field_solver_tests SYSTEM PRIVATE ${HDF5_C_INCLUDE_DI
 # The Darcy pore-pressure core of fluid/cvode_compressible (docs/fluid-darcy.md): Terzaghi,
 # the sealed limit, solid-carried fluid, the stiff regime, guards and checkpoints.
 grainlab_add_test(darcy_core_tests SOURCES test_darcy_core.cpp LIBRARIES grainlab_darcy_core TIMEOUT 300)
+# grainlab advise on the shipped small undrained experiments (the executable, real plugins).
+grainlab_add_test(advise_tests SOURCES test_advise.cpp TIMEOUT 120)
+add_dependencies(advise_tests grainlab)

@@ -22,6 +22,7 @@ struct StageProbe {
   std::vector<TimeScale> scales;
   std::vector<std::string> verdicts;  // "<component id> (<plugin>): <line>"
   std::vector<std::string> unstable;  // the guards' messages
+  std::string not_judged;             // why a component could not begin the stage here
 };
 
 struct RunOptions {

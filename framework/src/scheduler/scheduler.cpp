@@ -441,7 +441,20 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     if (!continuing) engine.setup_forces();
     for (Instance* c : active) {
       s.metrics.set_writer(c->id);
-      c->obj->stage_begin(s);
+      if (!opt.probe_only) {
+        c->obj->stage_begin(s);
+        continue;
+      }
+      try {  // a probe on a state the stage was not meant to start from (unconsolidated)
+        c->obj->stage_begin(s);
+      } catch (const std::exception& e) {
+        probe.not_judged = c->id + ": " + e.what();
+      }
+    }
+    if (!probe.not_judged.empty()) {
+      probe.particles = s.particles.size();
+      if (opt.on_probe) opt.on_probe(probe);
+      continue;
     }
     report_time_scales(active, critical, s, rec, log, opt.quiet, probe);
     if (opt.probe_only) {

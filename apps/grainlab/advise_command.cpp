@@ -1,0 +1,156 @@
+// grainlab advise: probes every stage (set up, judged, no step) and reads its time scales
+// against the limits the stability map measured (docs/speed-accuracy.md). The numbers in
+// the rules below are measured there, on the small undrained scene; each line says so.
+#include "advise_command.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <grainlab/errors.hpp>
+#include <grainlab/experiment.hpp>
+#include <grainlab/scheduler.hpp>
+
+namespace grainlab::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The stability map (docs/speed-accuracy.md): where each explicit part failed.
+constexpr double kDemBlowUpLo = 1.5, kDemBlowUpHi = 1.75;  // dt / Rayleigh: ran / blew up
+constexpr double kPisoAccurate = 3.0, kPisoWrong = 4.0;    // acoustic Courant: u within 1 % / 3x off
+constexpr double kPisoDefault = 2.0;                       // max_acoustic_courant's default
+
+std::string num(double v) {
+  std::ostringstream o;
+  o << std::setprecision(3) << v;
+  return o.str();
+}
+
+struct Scales {
+  std::map<std::string, double> v;
+  bool has(const std::string& k) const { return v.count(k) && v.at(k) > 0 && std::isfinite(v.at(k)); }
+  double operator[](const std::string& k) const { return has(k) ? v.at(k) : 0.0; }
+};
+
+std::vector<std::string> advice(const StageProbe& p, const Scales& t) {
+  std::vector<std::string> out;
+  if (t.has("dem.time_step") && t.has("dem.critical_step.Rayleigh")) {
+    const double r = t["dem.time_step"] / t["dem.critical_step.Rayleigh"];
+    std::string line = "DEM step " + num(t["dem.time_step"]) + " s = " + num(r) +
+                       " x the Rayleigh step; the stability map blew up between " + num(kDemBlowUpLo) + " and " +
+                       num(kDemBlowUpHi) + " x (central differences on the packing's Hertz springs: 2/omega)";
+    if (r < 0.1) line += "; below 0.1 x it costs more steps for no accuracy the map could measure (sweep_small_dt)";
+    out.push_back(line);
+  }
+  if (!t.has("fluid.acoustic_sample")) return out;
+  const double load = t["servo.time_to_1pct_strain"];
+  const double t_eq = std::max(t["fluid.acoustic_sample"], t["fluid.pore_pressure_diffusion"]);
+  if (load > 0 && t_eq > 0) {
+    const double ratio = load / t_eq;
+    out.push_back("fluid: the pore pressure evens out " + num(ratio) + " x faster than the loading strains the sample by "
+                  "1 %: " + (ratio > 100 ? std::string("a uniform pressure (fluid/lumped_undrained) is enough for u")
+                                         : std::string("a field solver is needed (piso or cvode)")));
+  }
+  if (t.has("fluid.coupling_interval") && t.has("fluid.acoustic_cell") && t.has("dem.time_step")) {
+    const double T = t["fluid.coupling_interval"], dt = t["dem.time_step"];
+    const double C = T / t["fluid.acoustic_cell"];
+    const double every_max = std::floor(kPisoDefault * t["fluid.acoustic_cell"] / dt);
+    std::string line = "coupling every " + num(T) + " s: acoustic Courant number " + num(C) +
+                       " over a cell (PISO runs to " + num(kPisoDefault) + " by default; the map: u within 1 % of CVODE up to " +
+                       num(kPisoAccurate) + ", 3x off at " + num(kPisoWrong) + ")";
+    if (every_max >= 1)
+      line += "; PISO may couple every " + num(every_max) + " steps";
+    else
+      line += "; PISO would have to couple more often than every DEM step: use the Darcy solver (cvode)";
+    out.push_back(line);
+  }
+  if (p.particles > 0 && p.particles < 5000)
+    out.push_back(std::to_string(p.particles) + " grains: the early response is the material's (u peak within 8 % of "
+                  "18,000 grains), but past 1 % strain samples differ by up to 2x in q (docs/validation-undrained.md)");
+  return out;
+}
+
+// The cheapest set the rules above support, for the stage that has a fluid and a loading.
+std::string cheapest(const Scales& t) {
+  if (!t.has("fluid.acoustic_sample") || !t.has("servo.time_to_1pct_strain") || !t.has("dem.time_step")) return "";
+  const double load = t["servo.time_to_1pct_strain"], dt = t["dem.time_step"];
+  const double t_eq = std::max(t["fluid.acoustic_sample"], t["fluid.pore_pressure_diffusion"]);
+  std::ostringstream o;
+  o << "dt_fraction 0.2 (of the Rayleigh step); ";
+  if (load / t_eq > 100)
+    o << "fluid/lumped_undrained (u uniform: " << num(load / t_eq)
+      << " x); a field solver adds the grains' drag, which the small default sweep measured as a few % in q by 1 % "
+         "strain (docs/speed-accuracy.md)";
+  else if (t.has("fluid.acoustic_cell") && kPisoDefault * t["fluid.acoustic_cell"] >= dt)
+    o << "fluid/piso_compressible coupled every " << num(std::floor(kPisoDefault * t["fluid.acoustic_cell"] / dt))
+      << " steps at this mesh";
+  else
+    o << "fluid/cvode_compressible (sound crosses a cell faster than a DEM step)";
+  return o.str();
+}
+
+}  // namespace
+
+void add_advise_command(CLI::App& app, AdviseArgs& a) {
+  a.command = app.add_subcommand(
+      "advise", "the scene's time scales per stage, the guards a run would trip and the cheapest model set");
+  a.command->add_option("file", a.file, "experiment document (.json or .xml)")->required();
+  a.command->add_option("--set,-s", a.sets, "override a value: /json/pointer=value (repeatable)");
+  a.command->add_option("--resume", a.resume,
+                        "judge from this checkpoint's state (e.g. the consolidation's) instead of the generated packing");
+}
+
+int run_advise_command(const AdviseArgs& a, const Registry& reg) {
+  json doc = resolve_experiment(a.file, a.sets, reg);
+  const fs::path tmp = fs::temp_directory_path() / ("grainlab_advise_" + std::to_string(::getpid()));
+  RunOptions opt;
+  opt.out_dir = tmp.string();
+  opt.quiet = true;
+  opt.resume = a.resume;
+  opt.probe_only = true;
+  std::vector<StageProbe> probes;
+  opt.on_probe = [&](const StageProbe& p) { probes.push_back(p); };
+  try {
+    run_experiment(doc, reg, opt);
+  } catch (...) {
+    fs::remove_all(tmp);
+    throw;
+  }
+  fs::remove_all(tmp);
+
+  std::cout << a.file << ": "
+            << (a.resume.empty() ? "judged on the generated packing (later stages: pass --resume <checkpoint> for "
+                                   "their real start state)"
+                                 : "judged from " + a.resume)
+            << "\n";
+  bool unstable = false;
+  std::string best;
+  for (const auto& p : probes) {
+    std::cout << "\nstage '" << p.stage << "' (" << p.particles << " particles)\n";
+    if (!p.not_judged.empty()) {
+      std::cout << "  not judged: " << p.not_judged << "\n  (judge it from the previous stage's checkpoint: "
+                << "grainlab advise FILE --resume <out>/checkpoint_<k>_<stage>.cbor)\n";
+      continue;
+    }
+    Scales t;
+    for (const auto& s : p.scales) {
+      t.v[s.name] = s.seconds;
+      std::cout << "  " << std::left << std::setw(34) << s.name << std::setw(11) << num(s.seconds) << " s  " << s.what
+                << "\n";
+    }
+    for (const auto& u : p.unstable) std::cout << "  UNSTABLE: " << u << "\n", unstable = true;
+    for (const auto& v : p.verdicts) std::cout << "  " << (v.find(": advice: ") != std::string::npos ? "" : "warning: ") << v << "\n";
+    for (const auto& l : advice(p, t)) std::cout << "  advice: " << l << "\n";
+    if (const auto c = cheapest(t); !c.empty()) best = "stage '" + p.stage + "': " + c;
+  }
+  if (!best.empty()) std::cout << "\ncheapest model set: " << best << "\n";
+  return unstable ? 1 : 0;
+}
+
+}  // namespace grainlab::cli
