@@ -204,3 +204,17 @@ TEST(SweepResolve, AGoodSweepValidatesEveryVariant) {
   EXPECT_EQ(s.variants[0].doc_hash, sweep_doc_hash(s.variants[0].doc));
   EXPECT_NE(s.variants[0].doc_hash, s.variants[1].doc_hash);
 }
+
+TEST(SweepResolve, TheExpansionExplainsWhatTheSchemaOnlyRefuses) {
+  // Both pointer and component: the schema's oneOf says only "does not match the layout".
+  json sw = {{"axes", {{{"name", "a"}, {"pointer", "/dem/dt"}, {"component", "fluid"}, {"values", {1e-6}}}}}};
+  const std::string file = temp_doc(with_sweep(sw));
+  std::string m;
+  try {
+    resolve_sweep(file, {}, plugins());
+  } catch (const InputError& e) {
+    m = joined(e.messages);
+  }
+  EXPECT_NE(m.find(file + ": /sweep/axes/0: give exactly one of pointer"), std::string::npos) << m;
+  EXPECT_EQ(m.find("does not match the layout"), std::string::npos) << m;
+}

@@ -1,6 +1,6 @@
 // `grainlab sweep` with the local pool on the tiny undrained scene (tiny_drag_fluid.json:
 // 2 field solvers x 2 drag laws): every variant runs and differs where physics says it must;
-// a rerun skips what is done and reruns what is missing or failed; an interrupted sweep
+// a rerun skips what is done and reruns what is missing, failed or changed; an interrupted sweep
 // resumes with only the unfinished variants. Also: run refuses a sweep document, validate
 // checks every variant, --dry-run runs nothing, --status reports.
 #include <gtest/gtest.h>
@@ -171,6 +171,18 @@ TEST(SweepLocal, RunsEveryVariantThenResumesOnlyWhatIsNotDone) {
   EXPECT_EQ(read_json(out / "summary.json")["variants"][1]["end"], sum["variants"][1]["end"]);
   r = cli("sweep " + out.string() + " --status");
   EXPECT_EQ(r.code, 0) << r.out;
+
+  // A changed document runs again: atol of the CVODE swap changes variants 2 and 3 only.
+  const auto p0 = mtime(out / kFolders[0] / "results.h5"), p1 = mtime(out / kFolders[1] / "results.h5");
+  r = cli(sweep_args(out, 2) + " --set /sweep/axes/0/values/1/params/atol=50");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_HAS(r.out, "fluid=piso_compressible,drag=gidaspow: done, skipped");
+  EXPECT_HAS(r.out, "fluid=piso_compressible,drag=ergun: done, skipped");
+  EXPECT_HAS(r.out, "fluid=cvode_compressible,drag=gidaspow: done in");
+  EXPECT_HAS(r.out, "fluid=cvode_compressible,drag=ergun: done in");
+  EXPECT_EQ(mtime(out / kFolders[0] / "results.h5"), p0);
+  EXPECT_EQ(mtime(out / kFolders[1] / "results.h5"), p1);
+  EXPECT_EQ(read_json(out / kFolders[2] / "experiment.json")["components"][3]["params"]["atol"], 50);
 }
 
 TEST(SweepLocal, AnInterruptedSweepResumesWithTheUnfinishedVariants) {

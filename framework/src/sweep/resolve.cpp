@@ -47,6 +47,27 @@ void push_unique(std::vector<std::string>& out, std::string m) {
   if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(std::move(m));
 }
 
+std::string pointer_of(const std::string& m) { return m.substr(0, m.find(": ")); }
+
+// The schema's messages, then the expansion's: the expansion's explain a schema wrapper
+// ("does not match the layout", e.g. an axis with both pointer and component) and replace
+// it; at a pointer the schema already explained, the schema's message stays alone.
+std::vector<std::string> merge(const std::vector<std::string>& schema, const std::vector<std::string>& expansion) {
+  std::vector<std::string> out;
+  for (auto& m : schema) {
+    bool explained = false;
+    if (m.find("does not match the layout") != std::string::npos)
+      for (auto& e : expansion) explained = explained || under(pointer_of(e), pointer_of(m));
+    if (!explained) out.push_back(m);
+  }
+  for (auto& e : expansion) {
+    bool said = false;
+    for (auto& m : out) said = said || pointer_of(m) == pointer_of(e);
+    if (!said) push_unique(out, e);
+  }
+  return out;
+}
+
 }  // namespace
 
 Sweep resolve_sweep(const std::string& path, const std::vector<std::string>& overrides, const Registry& reg) {
@@ -68,13 +89,14 @@ Sweep resolve_sweep(const std::string& path, const std::vector<std::string>& ove
     fail({"/sweep: no sweep block; run the document with `grainlab run`"});
   json base = doc;
   errors = validate_experiment(base, reg);  // the schema checks the sweep block's shape too
-  if (!errors.empty()) fail(errors);
   Sweep sw;
+  std::vector<std::string> expansion;
   try {
     sw = expand_sweep(doc);
   } catch (const InputError& e) {
-    fail(e.messages);
+    expansion = e.messages;
   }
+  if (!errors.empty() || !expansion.empty()) fail(merge(errors, expansion));
   for (const auto& var : sw.variants) {
     json v = var.doc;
     for (auto& m : validate_experiment(v, reg)) {
