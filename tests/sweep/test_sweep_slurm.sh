@@ -34,7 +34,9 @@ grep -q '#SBATCH --array=0,1,2,3' "$WORK/slurm/slurm/sweep.sbatch" || { echo "FA
 # --status on the finished folder: all done, exit 0
 "$GRAINLAB" sweep "$WORK/slurm" --status >/dev/null || { echo "FAIL: --status after the job"; exit 1; }
 # submitting again: nothing left to run
-"$GRAINLAB" sweep "$DOC" $CSV --out "$WORK/slurm" --slurm | grep -q "nothing to submit" || { echo "FAIL: resubmit"; exit 1; }
+# (output captured first: grep -q closing the pipe early would SIGPIPE grainlab under pipefail)
+again=$("$GRAINLAB" sweep "$DOC" $CSV --out "$WORK/slurm" --slurm); rc=$?
+[ $rc -eq 0 ] && grep -q "nothing to submit" <<<"$again" || { echo "FAIL: resubmit (exit $rc)"; echo "$again"; exit 1; }
 
 # --status while the array waits in the queue (held: --sbatch-arg reaches the script), then
 # after it is released and has run
