@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -161,7 +162,7 @@ PoolResult run_pool(const json& manifest, const std::vector<std::size_t>& todo, 
   std::map<pid_t, Running> running;
   PoolResult res;
   while (next < n || !running.empty()) {
-    while (!g_signal && next < n && int(running.size()) < std::max(1, opt.jobs)) {
+    while (!g_signal && next < n && int(running.size()) < std::clamp(opt.jobs, 1, kMaxChildren)) {
       const json& e = vars.at(todo[next++]);
       if (variant_done(opt.dir, e)) {
         if (!opt.quiet) std::cout << "[" << ++k << "/" << n << "] " << e.at("label").get<std::string>() << ": done, skipped" << std::endl;

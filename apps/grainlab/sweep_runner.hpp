@@ -27,7 +27,7 @@ struct PoolResult {
 
 // Runs the manifest entries in `todo` (at most opt.jobs at once); entries already done are
 // skipped with a progress line. SIGINT/SIGTERM are forwarded to the children as SIGINT
-// (they checkpoint and exit 1); no new variant starts after one.
+// (they checkpoint and exit 1); no new variant starts after one. At most 256 run at once.
 PoolResult run_pool(const json& manifest, const std::vector<std::size_t>& todo, const RunnerOptions& opt);
 
 }  // namespace grainlab::cli
