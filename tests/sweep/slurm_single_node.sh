@@ -174,13 +174,21 @@ if [ ! -s "$KEY" ]; then
     || dd if=/dev/urandom of="$KEY" bs=1024 count=1 status=none || fail "cannot create $KEY"
 fi
 chmod 400 "$KEY"
+# munged refuses a socket below a folder that is not searchable by all (mktemp -d makes 0700 ones)
+all_searchable() {
+  local d=$1
+  while [ "$d" != / ] && [ -n "$d" ]; do
+    [ "$(( 0$(stat -c %a "$d") & 01 ))" -ne 0 ] || return 1
+    d=$(dirname "$d")
+  done
+}
 rm -f "$STATE_DIR/short_dir"
-if [ ${#STATE_DIR} -gt 60 ]; then
+if [ ${#STATE_DIR} -gt 60 ] || ! all_searchable "$(dirname "$STATE_DIR")"; then
   d=$(mktemp -d /tmp/grainlab-slurm.XXXXXX) || fail "mktemp failed"
   chmod 755 "$d"
   mkdir -p "$d/munge" "$d/spool" && chmod 755 "$d/munge"
   echo "$d" >"$STATE_DIR/short_dir"
-  log "STATE_DIR path too long for unix sockets; munge socket and slurmd spool in $d"
+  log "STATE_DIR too long for unix sockets or below a folder closed to others; munge socket and slurmd spool in $d"
 fi
 SOCK=$(sock_base)/munge/munge.socket
 SPOOL=$(sock_base)/spool
