@@ -2,7 +2,7 @@
 // 2 field solvers x 2 drag laws): every variant runs and differs where physics says it must;
 // a rerun skips what is done and reruns what is missing, failed or changed; an interrupted sweep
 // resumes with only the unfinished variants. Also: run refuses a sweep document, validate
-// checks every variant, --dry-run runs nothing, --status reports.
+// checks every variant, --dry-run runs nothing, --status reports, SIGTERM is forwarded as SIGINT.
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -185,29 +185,48 @@ TEST(SweepLocal, RunsEveryVariantThenResumesOnlyWhatIsNotDone) {
   EXPECT_EQ(read_json(out / kFolders[2] / "experiment.json")["components"][3]["params"]["atol"], 50);
 }
 
-TEST(SweepLocal, AnInterruptedSweepResumesWithTheUnfinishedVariants) {
-  const fs::path out = fresh("interrupt");
+namespace {
+
+// Starts the sweep with one job, waits for the first variant's status.json and for the
+// second variant's results.h5 (its run is stepping), sends `sig`; returns the exit status
+// and the output.
+std::pair<int, std::string> interrupt_sweep(const fs::path& out, int sig) {
   fs::create_directories(out);
-  const std::string log = (out.parent_path() / "interrupt_log.txt").string();
-  std::string cmd = kExe + " " + sweep_args(out, 1) + " > " + log + " 2>&1";
-  const char* argv[] = {"/bin/sh", "-c", nullptr, nullptr};
-  std::string exec_cmd = "exec " + cmd;
-  argv[2] = exec_cmd.c_str();
+  const std::string log = out.string() + "_log.txt";
+  const std::string cmd = "exec " + kExe + " " + sweep_args(out, 1) + " > " + log + " 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
   pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
-  const fs::path first_status = out / kFolders[0] / "status.json";
-  for (int i = 0; i < 600 && !fs::exists(first_status); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(fs::exists(first_status)) << "the first variant did not finish in 30 s";
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the second one (0.4 s) is running
-  ::kill(pid, SIGINT);
+  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0) return {-1, "spawn failed"};
+  const fs::path first_status = out / kFolders[0] / "status.json", second = out / kFolders[1] / "results.h5";
+  for (int i = 0; i < 600 && !(fs::exists(first_status) && fs::exists(second)); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ::kill(pid, sig);
   int wst = 0;
   ::waitpid(pid, &wst, 0);
   std::ifstream lf(log);
   std::string text((std::istreambuf_iterator<char>(lf)), {});
+  return {WIFEXITED(wst) ? WEXITSTATUS(wst) : -1, text};
+}
+
+}  // namespace
+
+TEST(SweepLocal, AnInterruptedSweepResumesWithTheUnfinishedVariants) {
+  const fs::path out = fresh("interrupt");
+  auto [code, text] = interrupt_sweep(out, SIGINT);
   std::printf("interrupted sweep:\n%s", text.c_str());
-  ASSERT_TRUE(WIFEXITED(wst));
-  EXPECT_EQ(WEXITSTATUS(wst), 1);
+  EXPECT_EQ(code, 1);
   EXPECT_HAS(text, "interrupted");
+  const fs::path first_status = out / kFolders[0] / "status.json";
+  // the running variant got the SIGINT: it checkpointed and stopped; no "done" status
+  const json st1 = read_json(out / kFolders[1] / "status.json");
+  EXPECT_EQ(st1["exit_code"], 1) << st1.dump();
+  EXPECT_EQ(st1["interrupted"], true);
+  EXPECT_HAS(st1["message"].get<std::string>(), "run failed: interrupted at step");
+  bool checkpoint = false;
+  for (auto& e : fs::directory_iterator(out / kFolders[1]))
+    checkpoint = checkpoint || e.path().filename().string().rfind("checkpoint_step", 0) == 0;
+  EXPECT_TRUE(checkpoint);
   EXPECT_EQ(read_json(first_status)["exit_code"], 0);
   int done = 0;
   for (int i = 1; i < 4; ++i) {
@@ -220,9 +239,22 @@ TEST(SweepLocal, AnInterruptedSweepResumesWithTheUnfinishedVariants) {
   auto r = cli(sweep_args(out, 2));
   std::printf("resumed:\n%s", r.out.c_str());
   ASSERT_EQ(r.code, 0) << r.out;
+  // the rerun started from an emptied folder: the interruption's checkpoint is gone
+  for (auto& e : fs::directory_iterator(out / kFolders[1]))
+    EXPECT_NE(e.path().filename().string().rfind("checkpoint_step", 0), 0u) << e.path();
   EXPECT_HAS(r.out, "fluid=piso_compressible,drag=gidaspow: done, skipped");
   for (const char* l : {"fluid=piso_compressible,drag=ergun: done in", "fluid=cvode_compressible,drag=gidaspow: done in",
                         "fluid=cvode_compressible,drag=ergun: done in"})
     EXPECT_HAS(r.out, l);
   EXPECT_EQ(mtime(out / kFolders[0] / "results.h5"), m0);
+}
+
+TEST(SweepLocal, SigtermIsForwardedLikeCtrlC) {
+  const fs::path out = fresh("sigterm");
+  auto [code, text] = interrupt_sweep(out, SIGTERM);
+  EXPECT_EQ(code, 1) << text;
+  const json st1 = read_json(out / kFolders[1] / "status.json");
+  EXPECT_EQ(st1["exit_code"], 1) << st1.dump();  // the child got SIGINT: exit 1, not killed
+  EXPECT_FALSE(st1.contains("signal"));
+  EXPECT_FALSE(fs::exists(out / kFolders[2] / "status.json"));
 }
