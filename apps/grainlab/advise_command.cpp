@@ -21,10 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The stability map (docs/speed-accuracy.md): where each explicit part failed.
-constexpr double kDemBlowUpLo = 1.5, kDemBlowUpHi = 1.75;  // dt / Rayleigh: ran / blew up
-constexpr double kPisoAccurate = 3.0, kPisoWrong = 4.0;    // acoustic Courant: u within 1 % / 3x off
-constexpr double kPisoDefault = 2.0;                       // max_acoustic_courant's default
+// PISO's default acoustic Courant limit (max_acoustic_courant), from the stability map
+// (docs/speed-accuracy.md: u within 1 % of the Darcy solver up to 3, 3x off at 4).
+constexpr double kPisoDefault = 2.0;
 
 std::string num(double v) {
   std::ostringstream o;
@@ -38,37 +37,17 @@ struct Scales {
   double operator[](const std::string& k) const { return has(k) ? v.at(k) : 0.0; }
 };
 
+// The scene-wide lines no single component owns (the components' own verdicts, e.g. the
+// contact model's on dt and a field fluid's on its coupling, come with the probe).
 std::vector<std::string> advice(const StageProbe& p, const Scales& t) {
   std::vector<std::string> out;
-  if (t.has("dem.time_step") && t.has("dem.critical_step.Rayleigh")) {
-    const double r = t["dem.time_step"] / t["dem.critical_step.Rayleigh"];
-    std::string line = "DEM step " + num(t["dem.time_step"]) + " s = " + num(r) +
-                       " x the Rayleigh step; the stability map blew up between " + num(kDemBlowUpLo) + " and " +
-                       num(kDemBlowUpHi) + " x (central differences on the packing's Hertz springs: 2/omega)";
-    if (r < 0.1) line += "; below 0.1 x it costs more steps for no accuracy the map could measure (sweep_small_dt)";
-    out.push_back(line);
-  }
-  if (!t.has("fluid.acoustic_sample")) return out;
   const double load = t["servo.time_to_1pct_strain"];
   const double t_eq = std::max(t["fluid.acoustic_sample"], t["fluid.pore_pressure_diffusion"]);
-  if (load > 0 && t_eq > 0) {
+  if (t.has("fluid.acoustic_sample") && load > 0 && t_eq > 0) {
     const double ratio = load / t_eq;
     out.push_back("fluid: the pore pressure evens out " + num(ratio) + " x faster than the loading strains the sample by "
                   "1 %: " + (ratio > 100 ? std::string("a uniform pressure (fluid/lumped_undrained) is enough for u")
                                          : std::string("a field solver is needed (piso or cvode)")));
-  }
-  if (t.has("fluid.coupling_interval") && t.has("fluid.acoustic_cell") && t.has("dem.time_step")) {
-    const double T = t["fluid.coupling_interval"], dt = t["dem.time_step"];
-    const double C = T / t["fluid.acoustic_cell"];
-    const double every_max = std::floor(kPisoDefault * t["fluid.acoustic_cell"] / dt);
-    std::string line = "coupling every " + num(T) + " s: acoustic Courant number " + num(C) +
-                       " over a cell (PISO runs to " + num(kPisoDefault) + " by default; the map: u within 1 % of CVODE up to " +
-                       num(kPisoAccurate) + ", 3x off at " + num(kPisoWrong) + ")";
-    if (every_max >= 1)
-      line += "; PISO may couple every " + num(every_max) + " steps";
-    else
-      line += "; PISO would have to couple more often than every DEM step: use the Darcy solver (cvode)";
-    out.push_back(line);
   }
   if (p.particles > 0 && p.particles < 5000)
     out.push_back(std::to_string(p.particles) + " grains: the early response is the material's (u peak within 8 % of "
@@ -85,8 +64,8 @@ std::string cheapest(const Scales& t) {
   o << "dt_fraction 0.2 (of the Rayleigh step); ";
   if (load / t_eq > 100)
     o << "fluid/lumped_undrained (u uniform: " << num(load / t_eq)
-      << " x); a field solver adds the grains' drag, which the small default sweep measured as a few % in q by 1 % "
-         "strain (docs/speed-accuracy.md)";
+      << " x); a field solver adds the grains' drag and pressure gradients: on the small default the field solvers' q "
+         "was 4-8 % from the lumped fluid's up to 5 % strain (docs/fluid-models.md)";
   else if (t.has("fluid.acoustic_cell") && kPisoDefault * t["fluid.acoustic_cell"] >= dt)
     o << "fluid/piso_compressible coupled every " << num(std::floor(kPisoDefault * t["fluid.acoustic_cell"] / dt))
       << " steps at this mesh";

@@ -50,11 +50,13 @@ TEST(Advise, ThePisoDefaultGetsItsScalesAndItsCouplingLimit) {
   const double cell = scale(r.out, "shear", "fluid.acoustic_cell");
   EXPECT_NEAR(T / dt, 5.0, 5.0 * 2e-3);  // 3 printed digits
   const int every = int(std::floor(2 * cell / dt));
-  const bool either = r.out.find("PISO may couple every " + std::to_string(every) + " steps") != std::string::npos ||
-                      r.out.find("PISO may couple every " + std::to_string(every - 1) + " steps") != std::string::npos ||
-                      r.out.find("PISO may couple every " + std::to_string(every + 1) + " steps") != std::string::npos;
+  auto says = [&](int n) { return r.out.find("(limit 2: every " + std::to_string(n) + " steps)") != std::string::npos; };
+  const bool either = says(every) || says(every - 1) || says(every + 1);
   EXPECT_TRUE(either) << "expected about " << every << " steps\n" << r.out;
   EXPECT_HAS(r.out, "1000 grains: the early response");
+  EXPECT_HAS(r.out, "advice: dt = 0.2 x the Rayleigh step");  // the contact model's verdict
+  // every 5 where the acoustic limit allows about 32: the fluid warns that it costs more
+  EXPECT_HAS(r.out, "warning: pore (fluid/piso_compressible): needlessly costly: coupled every 5 steps");
 }
 
 TEST(Advise, TheLumpedDefaultIsTheCheapestSetAndADtPastTheGuardIsUnstable) {

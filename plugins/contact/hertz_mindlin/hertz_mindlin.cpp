@@ -3,6 +3,8 @@
 #include "hertz_mindlin.hpp"
 
 #include <algorithm>
+#include <sstream>
+#include <iomanip>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -170,6 +172,24 @@ void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
     case 6: hertz_kernel<true, true, false>(b, base, tab); break;
     default: hertz_kernel<true, true, true>(b, base, tab); break;
   }
+}
+
+// The DEM step against where the stability map (docs/speed-accuracy.md) saw a consolidated
+// Hertz packing blow up: between 1.5 and 1.75 x the Rayleigh step, where 2/omega of its
+// normal springs lies (1.48 x by Gershgorin's bound, 1.77 x for one grain on fixed
+// neighbours). The guard (/dem/dt_safety) stops far below; this says where dt sits.
+std::vector<std::string> HertzMindlin::assess(const std::vector<TimeScale>& all) const {
+  double dt = 0, rayleigh = 0;
+  for (const auto& t : all) {
+    if (t.name == "dem.time_step") dt = t.seconds;
+    if (t.name == "dem.critical_step.Rayleigh") rayleigh = t.seconds;
+  }
+  if (!(dt > 0 && rayleigh > 0)) return {};
+  std::ostringstream o;
+  o << std::setprecision(3) << "advice: dt = " << dt / rayleigh
+    << " x the Rayleigh step; a consolidated Hertz packing blew up between 1.5 and 1.75 x (2/omega of its "
+       "springs: 1.48-1.77 x), docs/speed-accuracy.md";
+  return {o.str()};
 }
 
 // Rayleigh: the shear-wave time across the smallest sphere of each material in use.

@@ -26,6 +26,7 @@ class HertzMindlin : public ContactModel {
   void materials_changed(const Materials& m, const Walls& w) override;
   void compute(ContactBatch& b, std::size_t history_base) override;
   std::vector<TimeStepEstimate> critical_time_steps(const SimState& s) const override;
+  std::vector<std::string> assess(const std::vector<TimeScale>& all) const override;
 
   // Options, also settable directly (tests).
   bool limit_force = false;        // clip F_n at 0 (LIGGGHTS limitForce on)

@@ -38,6 +38,7 @@ class PisoCompressible : public FieldFluid {
     core_->advance(m, s, dt, out);
   }
   double core_time_limit(const mesh::StructuredMesh& m) const override { return core_->max_time_step(m); }
+  double acoustic_courant_limit() const override { return core_->options().max_acoustic_courant; }
   std::vector<std::pair<std::string, double>> core_stats() const override {
     const PisoStats& st = core_->stats();
     std::vector<std::pair<std::string, double>> row{

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -207,13 +208,62 @@ std::vector<TimeScale> FieldFluid::time_scales(const SimState& s) const {
   for (int a = 0; a < 3; ++a) h = std::max(h, s.walls.length(a) / n_[a]);
   PressureScene p{h, L, n, rho_ / cf_, rho_, mu_, drag::bed_permeability(*drag_, P, n, rho_, mu_),
                   "low-Re limit of the uses/drag law"};
-  return pressure_time_scales(p);
+  auto out = pressure_time_scales(p);
+  // The smallest grain's drag relaxation at the sample's porosity: the unit of the held
+  // drag's limit (max_drag_hold); the run's own m/c per grain is the drag_relaxation column.
+  double d_min = 2 * *std::min_element(P.radius.begin(), P.radius.end()), rho_p = 0, v = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) rho_p += P.mass[i];
+  v = P.solid_volume();
+  rho_p /= v;
+  std::ostringstream o;
+  o << "drag relaxation rho_p (1 - a_f) / beta_0 of the smallest grain (d = " << d_min << " m), a_f = " << n;
+  out.push_back({"drag.relaxation_min", drag::relaxation_time(*drag_, n, d_min, rho_p, rho_, mu_), o.str()});
+  return out;
+}
+
+// The coupling interval against the limits the stability map measured
+// (docs/speed-accuracy.md): the acoustic Courant number (PISO: u within 1 % of the Darcy
+// solver up to 3, 3x off at 4) and the held drag against the grains' relaxation. A
+// guard stops a run past a limit; this says how far inside it the interval is.
+std::vector<std::string> FieldFluid::assess_coupling(const std::vector<TimeScale>& all) const {
+  auto number = [](double v) {  // three digits: a verdict, not a record
+    std::ostringstream o;
+    o << std::setprecision(3) << v;
+    return o.str();
+  };
+  const double T = longest(all, "fluid.coupling_interval"), dt = longest(all, "dem.time_step");
+  const double cell = longest(all, kAcousticCell), tau = longest(all, "drag.relaxation_min");
+  if (!(T > 0 && dt > 0 && cell > 0)) return {};
+  const double C = T / cell, c_max = acoustic_courant_limit();
+  std::ostringstream o;
+  o << "advice: coupling every " << number(T) << " s = " << number(T / dt) << " DEM steps: acoustic Courant number "
+    << number(C) << " over a cell";
+  double every_max = std::numeric_limits<double>::infinity();
+  if (std::isfinite(c_max)) {
+    every_max = std::floor(c_max * cell / dt);
+    o << " (limit " << number(c_max) << ": every " << number(every_max) << " steps)";
+  } else {
+    o << " (no acoustic limit: the Darcy limit)";
+  }
+  if (tau > 0) o << "; held drag T / tau_min = " << number(T / tau) << " (limit max_drag_hold " << number(drag_hold_) << ")";
+  std::vector<std::string> out{o.str()};
+  const double N = std::round(T / dt);
+  if (std::isfinite(every_max) && every_max >= 4 * N && N >= 1) {
+    std::ostringstream w;
+    w << "needlessly costly: coupled every " << number(N) << " steps where its acoustic limit allows "
+      << number(every_max) << " (" << number(every_max / N) << " x fewer couplings); the stability map "
+      << "measured u within 0.3 % between acoustic Courant numbers 0.4 and 2 (docs/speed-accuracy.md)";
+    out.push_back(w.str());
+  }
+  return out;
 }
 
 std::vector<std::string> FieldFluid::assess(const std::vector<TimeScale>& all) const {
-  return assess_field(all, margin_, plugin_name(),
-                      "a mesh, a pressure solve and a drag law call over every piece of every grain "
-                      "each coupling replaced by one scalar");
+  auto out = assess_field(all, margin_, plugin_name(),
+                          "a mesh, a pressure solve and a drag law call over every piece of every grain "
+                          "each coupling replaced by one scalar");
+  for (auto& line : assess_coupling(all)) out.push_back(std::move(line));
+  return out;
 }
 
 json FieldFluid::save() const {

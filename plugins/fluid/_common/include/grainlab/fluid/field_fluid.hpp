@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 // What fluid/piso_compressible and fluid/cvode_compressible share as plugins: the fluid's
 // parameters (Table 1's water, the mesh, a drained face), the coupling to the grains
 // (field_coupling.hpp), the pore pressure the servos and sinks read (per wall and the
@@ -54,6 +55,9 @@ class FieldFluid : public FluidSolver {
   virtual json core_save() const = 0;
   virtual void core_load(const json& j) = 0;
   virtual const char* plugin_name() const = 0;
+  // The largest acoustic Courant number the core's coupling interval may reach (+inf: the
+  // core has no acoustic limit, as the Darcy core).
+  virtual double acoustic_courant_limit() const { return std::numeric_limits<double>::infinity(); }
 
   const std::string& pointer() const { return ptr_; }
   double rho_f() const { return rho_; }
@@ -62,6 +66,7 @@ class FieldFluid : public FluidSolver {
 
  private:
   void publish(SimState& s, const std::array<double, 3>& total);
+  std::vector<std::string> assess_coupling(const std::vector<TimeScale>& all) const;
 
   std::string ptr_;
   DragLaw* drag_ = nullptr;
