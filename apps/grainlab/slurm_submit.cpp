@@ -30,6 +30,17 @@ int capture(const std::string& cmd, std::string& out) {
 
 }  // namespace
 
+// The #SBATCH lines both job scripts share: name, output file and the resources.
+void sbatch_resources(std::ostream& s, const std::string& name, const fs::path& output, const SlurmOptions& opt) {
+  s << "#SBATCH --job-name=" << name << "\n"
+    << "#SBATCH --output=" << output.string() << "\n"
+    << "#SBATCH --cpus-per-task=" << opt.cpus_per_task << "\n";
+  if (!opt.time.empty()) s << "#SBATCH --time=" << opt.time << "\n";
+  if (!opt.mem.empty()) s << "#SBATCH --mem=" << opt.mem << "\n";
+  if (!opt.partition.empty()) s << "#SBATCH --partition=" << opt.partition << "\n";
+  for (auto& e : opt.extra) s << "#SBATCH " << e << "\n";
+}
+
 SlurmOptions merge_slurm(const json& s, const SlurmOptions& flags) {
   SlurmOptions o;
   if (s.is_object()) {
@@ -57,17 +68,26 @@ fs::path write_sbatch(const fs::path& dir, const std::string& name, const std::v
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Written by grainlab sweep --slurm: one array task per variant not yet done.\n"
-    << "#SBATCH --job-name=" << name << "\n"
-    << "#SBATCH --array=" << array << "\n"
-    << "#SBATCH --output=" << (sdir / "%A_%a.out").string() << "\n"
-    << "#SBATCH --cpus-per-task=" << opt.cpus_per_task << "\n";
-  if (!opt.time.empty()) s << "#SBATCH --time=" << opt.time << "\n";
-  if (!opt.mem.empty()) s << "#SBATCH --mem=" << opt.mem << "\n";
-  if (!opt.partition.empty()) s << "#SBATCH --partition=" << opt.partition << "\n";
-  for (auto& e : opt.extra) s << "#SBATCH " << e << "\n";
+    << "#SBATCH --array=" << array << "\n";
+  sbatch_resources(s, name, sdir / "%A_%a.out", opt);
   s << "exec " << quote(exe.string()) << " sweep-task " << quote(dir.string())
     << " \"$SLURM_ARRAY_TASK_ID\" --threads " << opt.cpus_per_task << "\n";
   const fs::path script = sdir / "sweep.sbatch";
+  std::ofstream(script) << s.str();
+  fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  return script;
+}
+
+fs::path write_shared_sbatch(const fs::path& dir, const std::string& name, const SlurmOptions& opt, const fs::path& exe) {
+  const fs::path sdir = dir / "slurm";
+  fs::create_directories(sdir);
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# Written by grainlab sweep --slurm: the sweep's shared stages, which every array task resumes from.\n";
+  sbatch_resources(s, name, sdir / "%j_shared.out", opt);
+  s << "exec " << quote(exe.string()) << " sweep-task " << quote(dir.string()) << " -1 --threads " << opt.cpus_per_task
+    << "\n";
+  const fs::path script = sdir / "shared.sbatch";
   std::ofstream(script) << s.str();
   fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   return script;

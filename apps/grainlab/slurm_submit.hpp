@@ -24,6 +24,8 @@ SlurmOptions merge_slurm(const json& from_sweep, const SlurmOptions& flags);
 fs::path write_sbatch(const fs::path& dir, const std::string& name, const std::vector<std::size_t>& indices,
                       const SlurmOptions& opt, const fs::path& exe);
 // `sbatch --parsable SCRIPT`: the job id; RunError with sbatch's output when it fails.
+// The job script of the sweep's shared stages (sweep-task DIR -1).
+fs::path write_shared_sbatch(const fs::path& dir, const std::string& name, const SlurmOptions& opt, const fs::path& exe);
 std::string sbatch_submit(const fs::path& script);
 bool have_squeue();
 // Array task id -> state (PENDING, RUNNING, ...) of the job's tasks still in the queue.

@@ -44,6 +44,16 @@ std::map<long, std::string> queue_states(const json& manifest) {
   return squeue_tasks(jobs.back().get<std::string>());
 }
 
+// The sweep's shared stages (docs/sweeps.md): run once, before the variants, which resume
+// from their checkpoint. Returns the checkpoint ("" without shared stages).
+fs::path shared_checkpoint(const fs::path& dir, const json& manifest) {
+  return manifest.contains("shared") ? dir / manifest["shared"].at("checkpoint").get<std::string>() : fs::path();
+}
+PoolResult run_shared(const json& manifest, const RunnerOptions& opt) {
+  const json one = {{"variants", json::array({manifest.at("shared")})}};
+  return run_pool(one, {0}, opt);
+}
+
 int report(const fs::path& dir, const json& manifest, bool write) {
   const json rows = summary_rows(dir, manifest, queue_states(manifest));
   std::cout << "\n";
@@ -73,7 +83,16 @@ int submit(const SweepArgs& a, const Sweep& sw, const fs::path& dir, json manife
   }
   // stale statuses go now, so --status shows these as pending until their tasks start
   for (std::size_t i : todo) clear_outputs(dir / manifest["variants"][i]["folder"].get<std::string>());
-  const SlurmOptions opt = merge_slurm(sw.options.value("slurm", json::object()), a.slurm_flags);
+  SlurmOptions opt = merge_slurm(sw.options.value("slurm", json::object()), a.slurm_flags);
+  if (manifest.contains("shared") && !variant_done(dir, manifest["shared"])) {
+    // the shared stages as one job; the array starts when it has succeeded
+    clear_outputs(dir / "shared");
+    const fs::path shared = write_shared_sbatch(dir, sanitize_label(sw.name) + "_shared", opt, this_executable());
+    const std::string first = sbatch_submit(shared);
+    manifest["slurm_jobs"].push_back(first);
+    std::cout << "submitted Slurm job " << first << " (the shared stages; " << shared.string() << ")" << std::endl;
+    opt.extra.push_back("--dependency=afterok:" + first);
+  }
   const fs::path script = write_sbatch(dir, sanitize_label(sw.name), todo, opt, this_executable());
   const std::string job = sbatch_submit(script);
   manifest["slurm_jobs"].push_back(job);
@@ -152,6 +171,15 @@ int run_sweep_command(const SweepArgs& a, const Registry& reg) {
   const int cores = std::max(1u, std::thread::hardware_concurrency());
   opt.jobs = a.jobs > 0 ? a.jobs : sw.options.value("jobs", std::max(1, cores / std::max(1, opt.threads)));
   opt.quiet = a.quiet;
+  if (manifest.contains("shared")) {
+    const PoolResult sh = run_shared(manifest, opt);
+    if (sh.interrupted || sh.failed > 0) {
+      std::cout << "the shared stages failed (" << (dir / "shared" / "log.txt").string()
+                << "); no variant ran\n";
+      return 1;
+    }
+    opt.resume = shared_checkpoint(dir, manifest);
+  }
   std::vector<std::size_t> all;
   for (const auto& v : sw.variants) all.push_back(v.index);
   const PoolResult res = run_pool(manifest, all, opt);
@@ -167,6 +195,14 @@ int run_sweep_task(const SweepArgs& a) {
   const fs::path dir = fs::absolute(a.task_dir);
   const json manifest = read_manifest(dir);
   const auto& vars = manifest.at("variants");
+  RunnerOptions so;
+  so.exe = this_executable();
+  so.dir = dir;
+  so.threads = a.threads >= 0 ? a.threads : 1;
+  if (a.task_index == -1 && manifest.contains("shared")) {  // the shared stages' job
+    const PoolResult res = run_shared(manifest, so);
+    return res.failed > 0 || res.interrupted ? 1 : 0;
+  }
   if (a.task_index < 0 || std::size_t(a.task_index) >= vars.size())
     throw InputError(dir.string() + "/sweep.json: no variant " + std::to_string(a.task_index) + " (" +
                      std::to_string(vars.size()) + " variants)");
@@ -175,6 +211,7 @@ int run_sweep_task(const SweepArgs& a) {
   opt.dir = dir;
   opt.threads = a.threads >= 0 ? a.threads : 1;
   opt.jobs = 1;
+  opt.resume = shared_checkpoint(dir, manifest);
   const PoolResult res = run_pool(manifest, {std::size_t(a.task_index)}, opt);
   return res.failed > 0 || res.interrupted ? 1 : 0;
 }

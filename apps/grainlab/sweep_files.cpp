@@ -63,6 +63,16 @@ json write_sweep_folder(const fs::path& dir, const Sweep& sw, const std::string&
     write_json_atomic(f / "experiment.json", v.doc);
     write_json_atomic(f / "variant.json", {{"sweep", sw.name}, {"index", v.index}, {"label", v.label}, {"changes", changes}});
   }
+  if (sw.shared_stages > 0) {
+    // The shared run's checkpoint at the end of its last stage: what every variant resumes.
+    const std::size_t last = sw.shared_stages - 1;
+    const std::string stage = sw.shared_doc["stages"][last].at("name").get<std::string>();
+    m["shared"] = {{"index", -1}, {"label", "shared stages"}, {"folder", "shared"}, {"doc_hash", sw.shared_hash},
+                   {"stages", sw.shared_stages},
+                   {"checkpoint", "shared/checkpoint_" + std::to_string(last) + "_" + stage + ".cbor"}};
+    fs::create_directories(dir / "shared");
+    write_json_atomic(dir / "shared" / "experiment.json", sw.shared_doc);
+  }
   write_json_atomic(dir / "sweep.json", m);
   return m;
 }

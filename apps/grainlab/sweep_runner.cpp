@@ -69,6 +69,10 @@ Running start(const json& entry, const RunnerOptions& opt) {
   const std::string log = (folder / "log.txt").string();
   std::vector<std::string> args = {opt.exe.string(), "run", (folder / "experiment.json").string(), "--out",
                                    folder.string(), "--threads", std::to_string(opt.threads), "--quiet"};
+  if (!opt.resume.empty() && entry.value("index", 0) >= 0) {
+    args.push_back("--resume");
+    args.push_back(opt.resume.string());
+  }
   std::vector<char*> cargs;
   for (auto& a : args) cargs.push_back(a.data());
   cargs.push_back(nullptr);

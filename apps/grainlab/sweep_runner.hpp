@@ -18,6 +18,7 @@ struct RunnerOptions {
   int threads = 1;
   int jobs = 1;
   bool quiet = false;
+  fs::path resume;  // a checkpoint every variant resumes from (the sweep's shared stages)
 };
 
 struct PoolResult {

@@ -258,3 +258,31 @@ TEST(SweepLocal, SigtermIsForwardedLikeCtrlC) {
   EXPECT_FALSE(st1.contains("signal"));
   EXPECT_FALSE(fs::exists(out / kFolders[2] / "status.json"));
 }
+
+// shared_stages: the generation runs once (shared/), every variant resumes from its
+// stage-end checkpoint. A stage-end checkpoint continues bit for bit (docs/cli.md), so
+// each variant's steps and end metrics equal those of the sweep without shared stages;
+// a rerun skips the shared run with the variants.
+TEST(SweepLocal, SharedStagesRunOnceAndTheVariantsResumeFromThem) {
+  const fs::path plain = fresh("unshared"), shared = fresh("shared");
+  auto r = cli(sweep_args(plain, 2));
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = cli(sweep_args(shared, 2) + " --set /sweep/shared_stages=1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(read_json(shared / "shared" / "status.json")["exit_code"], 0);
+  EXPECT_TRUE(fs::exists(shared / "shared" / "checkpoint_0_generate.cbor"));
+  const json m = read_json(shared / "sweep.json");
+  EXPECT_EQ(m["shared"]["checkpoint"], "shared/checkpoint_0_generate.cbor");
+  const json a = read_json(plain / "summary.json"), b = read_json(shared / "summary.json");
+  ASSERT_EQ(a["variants"].size(), b["variants"].size());
+  for (std::size_t i = 0; i < a["variants"].size(); ++i) {
+    EXPECT_EQ(a["variants"][i]["steps"], b["variants"][i]["steps"]) << i;
+    EXPECT_EQ(a["variants"][i]["end"], b["variants"][i]["end"]) << i;
+  }
+  r = cli(sweep_args(shared, 2) + " --set /sweep/shared_stages=1");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_HAS(r.out, "shared stages: done, skipped");
+  r = cli("validate " + kDoc + kCsv + " --set /sweep/shared_stages=2");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_HAS(r.out, "/sweep/shared_stages: expected a whole number from 0 to 1");
+}

@@ -36,6 +36,11 @@ struct Sweep {
   std::string combine = "grid";
   std::vector<SweepAxis> axes;
   std::string reference_label;  // empty: no reference
+  // The first N stages, run once from the base document (stages cut to N, no sweep); every
+  // variant resumes from their last checkpoint, so a variant's changes act from stage N on.
+  std::size_t shared_stages = 0;
+  json shared_doc;            // that document (null when shared_stages is 0)
+  std::string shared_hash;
   json options = json::object();  // jobs, threads, slurm as given
   std::vector<SweepVariant> variants;
 };

@@ -144,6 +144,9 @@ json sweep_schema() {
               {"axes", {{"type", "array"}, {"items", axis}, {"minItems", 1}}},
               {"reference", {{"type", "object"}, {"additionalProperties", {{"type", "string"}}},
                              {"description", "axis name -> value label of the variant the others are compared against"}}},
+              {"shared_stages", {{"type", "integer"}, {"minimum", 0},
+                                 {"description", "the first N stages run once, from the base document, and every "
+                                                 "variant resumes from their checkpoint (docs/sweeps.md)"}}},
               {"jobs", {{"type", "integer"}, {"minimum", 1}, {"description", "local pool size"}}},
               {"threads", {{"type", "integer"}, {"minimum", 0}, {"description", "OpenMP threads per variant"}}},
               {"slurm", slurm}},

@@ -198,6 +198,15 @@ Sweep expand_sweep(const json& doc) {
   if (out.combine != "grid" && out.combine != "zip") ps.add("/sweep/combine", "expected \"grid\" or \"zip\"");
   for (const char* k : {"jobs", "threads", "slurm"})
     if (sw.contains(k)) out.options[k] = sw[k];
+  if (sw.contains("shared_stages")) {
+    const json& n = sw["shared_stages"];
+    const std::size_t stages = doc.contains("stages") && doc["stages"].is_array() ? doc["stages"].size() : 0;
+    if (!n.is_number_integer() || n.get<long>() < 0 || std::size_t(n.get<long>()) >= stages)
+      ps.add("/sweep/shared_stages", "expected a whole number from 0 to " + std::to_string(stages ? stages - 1 : 0) +
+                                         " (the stages before the first one the variants run themselves)");
+    else
+      out.shared_stages = n.get<std::size_t>();
+  }
   if (!sw.contains("axes") || !sw["axes"].is_array() || sw["axes"].empty())
     throw InputError("/sweep/axes: expected a non-empty array of axes");
   std::set<std::string> names;
@@ -233,6 +242,13 @@ Sweep expand_sweep(const json& doc) {
   json base = doc;
   base.erase("sweep");
   const std::string experiment = doc.value("experiment", std::string("sweep"));
+  if (out.shared_stages > 0) {
+    out.shared_doc = base;
+    auto& st = out.shared_doc["stages"];
+    st.erase(st.begin() + std::ptrdiff_t(out.shared_stages), st.end());
+    out.shared_doc["experiment"] = experiment + "[shared stages]";
+    out.shared_hash = sweep_doc_hash(out.shared_doc);
+  }
   for (std::size_t i = 0; i < combos.size(); ++i) {
     SweepVariant var;
     var.index = i;
