@@ -209,14 +209,17 @@ def guard_word(msg):
 def draw(maps, bounds, out):
     fig, axes = plt.subplots(len(maps), 1, figsize=(8, 2.1 * len(maps) + 0.6), squeeze=False)
     for ax, (kind, rows) in zip(axes[:, 0], maps):
-        for r in rows:
+        last_note = None
+        for r in sorted(rows, key=lambda r: r["x"] if r["x"] is not None else 0):
             if r["x"] is None:
                 continue
             mk, col = MARK[r["state"]]
             ax.scatter([r["x"]], [0], marker=mk, s=70, color=col, zorder=3)
             note = guard_word(r.get("message")) if r["state"] == "stopped" else (
                 f"{100 * r['u_error']:+.0f} %" if r.get("u_error") is not None else "")
-            ax.annotate(note, (r["x"], 0), textcoords="offset points", xytext=(0, 9), ha="center", fontsize=7)
+            if note != last_note:  # a run of equal verdicts is labelled once, at its start
+                ax.annotate(note, (r["x"], 0), textcoords="offset points", xytext=(0, 9), ha="center", fontsize=7)
+            last_note = note
         if kind == "dem" and bounds:
             ax.axvline(bounds["gershgorin"], color="k", ls="--", lw=1)
             ax.axvline(bounds["one_grain"], color="k", ls=":", lw=1)
@@ -252,12 +255,17 @@ def main(argv):
         man, kind, rows = classify(folder, a.tolerance)
         maps.append((kind, rows))
         report[kind] = rows
-        # the DEM's bounds from the packing of the variant with the smallest step that ran
+        # the DEM's bounds from the consolidated packing: the shared stages' run, else the
+        # variant with the smallest step that ran
         ran = [r for r in rows if r["state"] == "ran" and r["x"] is not None]
-        if kind == "dem" and ran:
-            first = min(ran, key=lambda r: r["x"])
-            v = next(v for v in read_json(os.path.join(folder, "sweep.json"))["variants"] if v["label"] == first["label"])
-            bounds = dem_bounds(os.path.join(folder, v["folder"], "results.h5"))
+        shared = os.path.join(folder, "shared", "results.h5")
+        if kind == "dem" and (ran or os.path.exists(shared)):
+            if not os.path.exists(shared):
+                first = min(ran, key=lambda r: r["x"])
+                v = next(v for v in read_json(os.path.join(folder, "sweep.json"))["variants"]
+                         if v["label"] == first["label"])
+                shared = os.path.join(folder, v["folder"], "results.h5")
+            bounds = dem_bounds(shared)
             report["dem_bounds"] = bounds
     order = {"dem": 0, "piso": 1, "drag": 2, "cvode": 3}
     maps.sort(key=lambda m: order[m[0]])
