@@ -148,6 +148,25 @@ TEST(SweepLocal, RunsEveryVariantThenResumesOnlyWhatIsNotDone) {
   for (int i = 1; i < 4; ++i) EXPECT_NEAR(end(i, "u"), end(0, "u"), 1e-3 * end(0, "u")) << kFolders[i];
   EXPECT_GT(end(0, "u"), 4e5);
 
+  // The comparison report of the real sweep (docs/compare.md): every part, the manifest's
+  // reference at error 0, the drag swap visible as an error, the cost from /series/stages.
+  r = cli("compare " + out.string() + " --out " + (out / "report").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream html_in(out / "report" / "index.html");
+  const std::string html((std::istreambuf_iterator<char>(html_in)), std::istreambuf_iterator<char>());
+  for (const char* png : {"curve_q.png", "curve_u.png", "curve_p_eff.png", "curve_sin_phi.png", "pareto.png"}) {
+    EXPECT_TRUE(fs::exists(out / "report" / png)) << png;
+    EXPECT_HAS(html, png);
+  }
+  const json cmp = read_json(out / "report" / "compare.json");
+  ASSERT_EQ(cmp["variants"].size(), 4u);
+  for (const auto& v : cmp["variants"]) {
+    EXPECT_EQ(v["cost"]["source"], "/series/stages") << v.dump();
+    EXPECT_GT(v["cost"]["fluid_share"].get<double>(), 0.0) << v.dump();  // a field solver in every variant
+    if (v["label"] == "fluid=cvode_compressible,drag=gidaspow") EXPECT_EQ(v["error"]["err"], 0.0);
+    if (v["label"] == "fluid=cvode_compressible,drag=ergun") EXPECT_GT(v["error"]["err_q"].get<double>(), 1e-3);
+  }
+
   // Resume: variant 0 has no status, variant 1 failed; 2 and 3 are done and stay untouched.
   fs::remove(out / kFolders[0] / "status.json");
   json st1 = read_json(out / kFolders[1] / "status.json");
