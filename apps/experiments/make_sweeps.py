@@ -12,7 +12,8 @@ checkpoint, so the variants differ only by what the sweep changes in the shear.
   stability_small_piso.json    PISO's coupling interval past the acoustic Courant limit
   stability_small_drag.json    the coupling interval past the drag relaxation time m/c
                                (a 1000x viscous pore fluid, so that m/c is 15 DEM steps)
-  stability_small_cvode.json   CVODE's coupling interval over three decades
+  stability_small_cvode.json   CVODE's coupling interval 5-500 steps (no acoustic or drag limit
+                               binds: what is left is the wall servo reading a held pore pressure)
 
 The shear of the accuracy sweeps stops at 1 % axial strain: past 1-2 % a 1,000-grain sample's
 trajectory is chaotic (three seeds differ by a factor of two in q at 5 %,
@@ -109,7 +110,7 @@ def experiments():
 
     d = base("stability_small_piso", "Stability map: PISO's coupling interval past the acoustic Courant "
              "limit (max_acoustic_courant 1000).", {"steps": 6000})
-    component(d, "pore")["params"]["max_acoustic_courant"] = 1000.0
+    component(d, "pore")["params"].update({"max_acoustic_courant": 1000.0, "max_servo_hold": 1000.0})
     out["stability_small_piso.json"] = sweep(d, "stability_piso", [
         {"name": "every", "pointer": "/components/5/every/steps", "values": [5, 13, 26, 39, 45, 52, 65, 130]},
     ], reference={"every": "5"})
@@ -117,17 +118,18 @@ def experiments():
     d = base("stability_small_drag", "Stability map: the coupling interval past the grains' drag relaxation "
              "m/c (CVODE, a pore fluid 1000x as viscous as water, max_drag_hold 1000).", {"steps": 6000})
     component(d, "pore").update(copy.deepcopy(CVODE))
-    component(d, "pore")["params"].update({"mu_f": 1.5, "max_drag_hold": 1000.0})
+    component(d, "pore")["params"].update({"mu_f": 1.5, "max_drag_hold": 1000.0, "max_servo_hold": 1000.0})
     out["stability_small_drag.json"] = sweep(d, "stability_drag", [
         {"name": "every", "pointer": "/components/5/every/steps",
-         "values": [10, 20, 30, 45, 60, 75, 90, 180]},
-    ], reference={"every": "10"})
+         "values": [2, 5, 10, 20, 30, 45, 60, 75, 90, 180]},
+    ], reference={"every": "2"})
 
-    d = base("stability_small_cvode", "Stability map: CVODE's coupling interval over three decades (water).",
-             {"steps": 12000})
+    d = base("stability_small_cvode", "Stability map: CVODE's coupling interval 5-500 steps (water, "
+             "max_servo_hold 1000).", {"steps": 6000})
     component(d, "pore").update(copy.deepcopy(CVODE))
+    component(d, "pore")["params"]["max_servo_hold"] = 1000.0
     out["stability_small_cvode.json"] = sweep(d, "stability_cvode", [
-        {"name": "every", "pointer": "/components/5/every/steps", "values": [5, 50, 500, 2000]},
+        {"name": "every", "pointer": "/components/5/every/steps", "values": [5, 10, 20, 30, 40, 50, 500]},
     ], reference={"every": "5"})
     return out
 

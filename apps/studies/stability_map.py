@@ -7,8 +7,9 @@ apps/experiments/stability_small_*.json run by `grainlab sweep`.
         --out docs/figures/speed-accuracy
 
 Each variant is classified by what the run itself said:
-  ran        exit 0, and (where the sweep names a reference) its end u within --tolerance of it
-  inaccurate exit 0 but u off the reference by more than --tolerance: a failure no guard caught
+  ran        exit 0, and (where the sweep names a reference) its u(t) within --tolerance of the
+             reference's (RMS over the common time span, relative to the reference's max |u|)
+  inaccurate exit 0 but u(t) off the reference by more than --tolerance: a failure no guard caught
   stopped    exit != 0: the message of the guard that stopped it (overlap explosion, non-finite
              state, a particle escaping, a solver failure)
 and placed on the axis of its own limit:
@@ -76,6 +77,28 @@ def fluid_group(h5):
 def end_u(h5):
     m = series(h5, "macro")
     return float(m["u"][-1]) if "u" in m and len(m["u"]) else None
+
+
+def u_history(h5):
+    """(time, u) per coupling of a field solver, else per macro row."""
+    g = fluid_group(h5)
+    s = series(h5, g) if g else series(h5, "macro")
+    return (s["time"], s["u"]) if "u" in s and len(s["u"]) > 1 else (None, None)
+
+
+def u_error(h5, ref):
+    """RMS of u(t) - u_ref(t) over the common time span, relative to max |u_ref|: an
+    oscillating pressure is wrong all along even where its last value happens to be right."""
+    t, u = u_history(h5)
+    tr, ur = u_history(ref)
+    if t is None or tr is None:
+        return None
+    lo, hi = max(t[0], tr[0]), min(t[-1], tr[-1])
+    if not hi > lo:
+        return None
+    grid = np.linspace(lo, hi, 400)
+    d = np.interp(grid, t, u) - np.interp(grid, tr, ur)
+    return float(np.sqrt(np.mean(d * d)) / np.max(np.abs(ur)))
 
 
 def dem_bounds(shared_h5):
@@ -152,7 +175,7 @@ def classify(folder, tolerance):
     if man.get("reference"):
         ref_label = man["reference"] if isinstance(man["reference"], str) else None
     ref = next(((v, st, h5) for v, st, h5 in vs if v["label"] == ref_label), None) if ref_label else None
-    u_ref = end_u(ref[2]) if ref and ref[2] and ref[1] and ref[1].get("exit_code") == 0 else None
+    ref_h5 = ref[2] if ref and ref[2] and ref[1] and ref[1].get("exit_code") == 0 else None
     rows = []
     for v, st, h5 in vs:
         row = {"label": v["label"], "state": "missing", "x": None, "message": None}
@@ -171,15 +194,10 @@ def classify(folder, tolerance):
         if st.get("exit_code") != 0:
             row["state"] = "stopped"
         else:
-            u = end_u(h5) if h5 else None
-            row["u_end"] = u
-            if u_ref is not None and u is not None and abs(u - u_ref) > tolerance * abs(u_ref):
-                row["state"] = "inaccurate"
-                row["u_error"] = (u - u_ref) / u_ref
-            else:
-                row["state"] = "ran"
-                if u_ref is not None and u is not None:
-                    row["u_error"] = (u - u_ref) / u_ref
+            row["u_end"] = end_u(h5) if h5 else None
+            err = u_error(h5, ref_h5) if h5 and ref_h5 else None
+            row["u_error"] = err
+            row["state"] = "inaccurate" if err is not None and err > tolerance else "ran"
         rows.append(row)
     return man, kind, rows
 
@@ -216,7 +234,7 @@ def draw(maps, bounds, out):
             mk, col = MARK[r["state"]]
             ax.scatter([r["x"]], [0], marker=mk, s=70, color=col, zorder=3)
             note = guard_word(r.get("message")) if r["state"] == "stopped" else (
-                f"{100 * r['u_error']:+.0f} %" if r.get("u_error") is not None else "")
+                f"{100 * r['u_error']:.0f} %" if r.get("u_error") is not None else "")
             if note != last_note:  # a run of equal verdicts is labelled once, at its start
                 ax.annotate(note, (r["x"], 0), textcoords="offset points", xytext=(0, 9), ha="center", fontsize=7)
             last_note = note
@@ -276,7 +294,7 @@ def main(argv):
         print(kind)
         for r in rows:
             x = f"{r['x']:.3g}" if r["x"] is not None else "?"
-            extra = f" u {100 * r['u_error']:+.1f} %" if r.get("u_error") is not None else ""
+            extra = f" u rms {100 * r['u_error']:.1f} %" if r.get("u_error") is not None else ""
             print(f"  {r['label']:<28} x = {x:<7} {r['state']:<10}{extra} {guard_word(r.get('message'))}")
     if bounds:
         print(f"DEM: 2/omega = {bounds['gershgorin']:.3g} (Gershgorin) - {bounds['one_grain']:.3g} (one grain) "

@@ -71,3 +71,26 @@ TEST(Advise, TheLumpedDefaultIsTheCheapestSetAndADtPastTheGuardIsUnstable) {
   EXPECT_HAS(r.out, "UNSTABLE: /dem/dt_fraction: dt = ");
   EXPECT_HAS(r.out, "0.5 x the Rayleigh step");
 }
+
+// A sealed field fluid coupled past max_servo_hold (2) servo correction times dt / alpha:
+// advise lists it as unstable (exit 1) and run refuses to start the stage (exit 2) with the
+// fix, where the stability map saw the servo chase a held pore pressure (docs/speed-accuracy.md).
+TEST(Advise, ACouplingPastTheServoHoldIsUnstableAndRunRefusesIt) {
+  const std::string doc = kExperiments + "default_undrained_small_piso.json --set /components/6/params/strain_rate=2.6" +
+                          " --set /components/5/every/steps=30";
+  auto r = advise(doc);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_HAS(r.out, "UNSTABLE: /components/5/every: coupling interval ");
+  EXPECT_HAS(r.out, "= 3 x the servo's correction time");  // 30 steps / (dt / 0.1)
+  EXPECT_HAS(r.out, "couple every 20 steps or fewer");
+  const std::string cmd = "GRAINLAB_PLUGIN_PATH=" GRAINLAB_TEST_PLUGIN_DIR " " GRAINLAB_BINARY_DIR "/bin/grainlab run " +
+                          doc + " --set '/stages/1/until={\"steps\":0}' -q --out " +
+                          (std::string(::testing::TempDir()) + "advise_servo_hold") + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+  EXPECT_HAS(out, "error: /components/5/every: coupling interval");
+}

@@ -188,6 +188,10 @@ void report_time_scales(const std::vector<Instance*>& active,
         log("stage '" + s.stage + "': " + line);
         continue;
       }
+      if (w.rfind("unstable: ", 0) == 0) {  // a limit across components: the stage must not start
+        probe.unstable.push_back(w.substr(10));
+        continue;
+      }
       if (!quiet) std::cerr << "[grainlab] warning: stage '" << s.stage << "': " << line << "\n";
       warnings += (warnings.empty() ? "" : "\n") + line;
     }
@@ -457,6 +461,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       continue;
     }
     report_time_scales(active, critical, s, rec, log, opt.quiet, probe);
+    if (!opt.probe_only && !probe.unstable.empty()) throw InputError(probe.unstable);
     if (opt.probe_only) {
       try {
         check_component_limits(active, s, auto_dt);

@@ -78,6 +78,12 @@ std::vector<ParamDecl> field_fluid_params() {
         "grain: the drag is computed at a coupling and held until the next, which for a lone "
         "grain is stable below 2 m/c (docs/speed-accuracy.md, the stability map)")
           .def(1.0).min(0, true),
+      P("max_servo_hold", ParamType::Number, "1",
+        "the longest coupling interval of a sealed cell, as a multiple of the stage's stress "
+        "servo's correction time dt / alpha (servo.correction_time): between couplings the servo "
+        "reads a held pore pressure; the stability map saw the loop fail at about 4.5 "
+        "(docs/speed-accuracy.md). Past it the stage does not start")
+          .def(2.0).min(0, true),
       P("lumped_margin", ParamType::Number, "1",
         "warn when the pore pressure evens out more than this many times faster than the "
         "loading strains the sample by 1 %: fluid/lumped_undrained would do (docs/time-scales.md)")
@@ -96,6 +102,7 @@ void FieldFluid::setup(Setup& s) {
   walls_feel_mean_ = p.str("wall_pressure") == "mean";
   margin_ = p.num("lumped_margin");
   drag_hold_ = p.num("max_drag_hold");
+  servo_hold_ = p.num("max_servo_hold");
   const auto n = p.nums("cells");
   n_ = {int(n[0]), int(n[1]), int(n[2])};
   const std::string face = p.str("drained_face");
@@ -247,12 +254,23 @@ std::vector<std::string> FieldFluid::assess_coupling(const std::vector<TimeScale
   }
   if (tau > 0) o << "; held drag T / tau_min = " << number(T / tau) << " (limit max_drag_hold " << number(drag_hold_) << ")";
   std::vector<std::string> out{o.str()};
+  const double servo = longest(all, "servo.correction_time");
+  if (sealed_ && servo > 0 && T > servo_hold_ * servo * (1 + 1e-9)) {
+    std::ostringstream u;
+    u << "unstable: " << ptr_ << "/every: coupling interval " << number(T) << " s = " << number(T / servo)
+      << " x the servo's correction time " << number(servo) << " s (limit max_servo_hold " << number(servo_hold_)
+      << "): the walls would chase a pore pressure held between couplings (the stability map: u wrong from about 4.5); "
+      << "couple every " << number(std::floor(servo_hold_ * servo / dt)) << " steps or fewer";
+    out.push_back(u.str());
+  }
   const double N = std::round(T / dt);
+  if (sealed_ && servo > 0) every_max = std::min(every_max, std::floor(servo_hold_ * servo / dt));
   if (std::isfinite(every_max) && every_max >= 4 * N && N >= 1) {
     std::ostringstream w;
-    w << "needlessly costly: coupled every " << number(N) << " steps where its acoustic limit allows "
-      << number(every_max) << " (" << number(every_max / N) << " x fewer couplings); the stability map "
-      << "measured u within 0.3 % between acoustic Courant numbers 0.4 and 2 (docs/speed-accuracy.md)";
+    w << "needlessly costly: coupled every " << number(N) << " steps where its limits (acoustic"
+      << (sealed_ && servo > 0 ? ", the servo's" : "") << ") allow " << number(every_max) << " ("
+      << number(every_max / N) << " x fewer couplings); the stability map measured u within 1 % up to "
+      << "acoustic Courant number 3 and 2 servo correction times (docs/speed-accuracy.md)";
     out.push_back(w.str());
   }
   return out;

@@ -213,8 +213,18 @@ void MixedShearServo::publish_metrics(SimState& s, const StressReader& stress) {
   publish(s, sig);
 }
 
-std::vector<TimeScale> MixedShearServo::time_scales(const SimState&) const {
-  return loading_time_scale(rate_, "the shear's strain rate of direction 1");
+std::vector<TimeScale> MixedShearServo::time_scales(const SimState& s) const {
+  auto out = loading_time_scale(rate_, "the shear's strain rate of direction 1");
+  // Each step removes the fraction alpha of the lateral stress error, a pore pressure's
+  // share included (S in the 2 x 2 system): the loop's correction time is dt / alpha. A
+  // fluid that updates u only every T holds that share fixed for T; the stability map
+  // (docs/speed-accuracy.md) saw the loop fail at T of about 4 of these.
+  if (s.dt > 0 && law_.alpha > 0) {
+    std::ostringstream o;
+    o << "the lateral walls' correction time dt / alpha, alpha = " << law_.alpha;
+    out.push_back({"servo.correction_time", s.dt / law_.alpha, o.str()});
+  }
+  return out;
 }
 
 json MixedShearServo::save() const {

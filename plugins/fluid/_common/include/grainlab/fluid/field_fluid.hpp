@@ -71,7 +71,8 @@ class FieldFluid : public FluidSolver {
   std::string ptr_;
   DragLaw* drag_ = nullptr;
   double rho_ = 1000, cf_ = 4.4e-7, mu_ = 1.5e-3, u0_ = 0, margin_ = 1000;
-  double drag_hold_ = 1;  // max_drag_hold: the coupling interval's limit in units of m/c
+  double drag_hold_ = 1;   // max_drag_hold: the coupling interval's limit in units of m/c
+  double servo_hold_ = 2;  // max_servo_hold: its limit in units of the servo's dt / alpha
   bool gradp_ = true, sealed_ = true, initialised_ = false, walls_feel_mean_ = false;
   mesh::Index3 n_{16, 16, 16};
   BoxConditions faces_{};
