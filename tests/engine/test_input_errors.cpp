@@ -88,3 +88,16 @@ TEST(InputErrors, CsvParticleOutsideTheBoxIsNamed) {
       "7,0.005,0.02,0.005,0.0005,2670,0,0,0,0,0,0\n");
   EXPECT_NE(msg.find(":3: particle 7 lies outside wall 'y_hi'"), std::string::npos) << msg;
 }
+
+// Numbers in messages read back as the value given: shortest round-trip text, never
+// std::to_string's six decimals ("-0.000000 is outside [0.000000, inf)" for -1e-9).
+TEST(InputErrors, OutOfRangeMaterialNumbersArePrintedAsGiven) {
+  json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+  d["materials"]["sand"]["mu_s"] = -1e-9;
+  auto msg = run_error(d);
+  EXPECT_NE(msg.find("/materials/sand/mu_s: -1e-09 is outside [0, inf)"), std::string::npos) << msg;
+  d["materials"]["sand"]["mu_s"] = 0.5;
+  d["materials"]["sand"]["restitution"] = 1.0000001;
+  msg = run_error(d);
+  EXPECT_NE(msg.find("/materials/sand/restitution: 1.0000001 is outside (0, 1]"), std::string::npos) << msg;
+}

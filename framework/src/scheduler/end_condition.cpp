@@ -1,5 +1,7 @@
 #include "end_condition.hpp"
 
+#include "grainlab/number_text.hpp"
+
 #include <algorithm>
 #include <memory>
 
@@ -45,7 +47,7 @@ EndCondition parse_end_condition(const json& u, const std::string& ptr) {
       if (span == 0) return 1.0;
       return std::clamp((it->second - *start) / span, 0.0, 1.0);
     };
-    c.text = m + (above ? " >= " : " <= ") + std::to_string(v);
+    c.text = m + (above ? " >= " : " <= ") + number_text(v);
   } else if (u.contains("any") || u.contains("all")) {
     const bool any = u.contains("any");
     const json& list = u.at(any ? "any" : "all");

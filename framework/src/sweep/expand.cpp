@@ -9,16 +9,14 @@
 #include "grainlab/errors.hpp"
 #include "grainlab/experiment.hpp"
 #include "grainlab/sweep.hpp"
+#include "grainlab/number_text.hpp"
 
 namespace grainlab {
 namespace {
 
 // Shortest round-trip text: what is printed reads back as the value.
 std::string number_text(const json& v) {
-  if (v.is_number_integer()) return v.dump();
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v.get<double>());
-  return std::string(buf, r.ptr);
+  return v.is_number_integer() ? v.dump() : grainlab::number_text(v.get<double>());
 }
 
 std::string value_label(const json& v, bool swap) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "grainlab/errors.hpp"
+#include "grainlab/number_text.hpp"
 #include "grainlab/state.hpp"
 
 namespace grainlab::contact {
@@ -36,10 +37,9 @@ inline double read_bounded(const Materials& m, std::size_t k, const char* key, d
   const double v = m.get(k, key);
   const bool ok = (lo_open ? v > lo : v >= lo) && v <= hi;
   if (!ok) {
-    std::string range = std::string(lo_open ? "(" : "[") + std::to_string(lo) + ", " +
-                        (std::isinf(hi) ? std::string("inf)") : std::to_string(hi) + "]");
-    throw InputError(material_pointer(m, k, key) + ": " + std::to_string(v) +
-                     " is outside " + range);
+    std::string range = std::string(lo_open ? "(" : "[") + number_text(lo) + ", " +
+                        (std::isinf(hi) ? std::string("inf)") : number_text(hi) + "]");
+    throw InputError(material_pointer(m, k, key) + ": " + number_text(v) + " is outside " + range);
   }
   return v;
 }
