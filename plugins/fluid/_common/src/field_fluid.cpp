@@ -267,8 +267,10 @@ std::vector<std::string> FieldFluid::assess_coupling(const std::vector<TimeScale
   if (sealed_ && servo > 0) every_max = std::min(every_max, std::floor(servo_hold_ * servo / dt));
   if (std::isfinite(every_max) && every_max >= 4 * N && N >= 1) {
     std::ostringstream w;
-    w << "needlessly costly: coupled every " << number(N) << " steps where its limits (acoustic"
-      << (sealed_ && servo > 0 ? ", the servo's" : "") << ") allow " << number(every_max) << " ("
+    const bool acoustic = std::isfinite(c_max), held = sealed_ && servo > 0;
+    w << "needlessly costly: coupled every " << number(N) << " steps where its limits ("
+      << (acoustic ? "acoustic" : "") << (acoustic && held ? ", " : "") << (held ? "the servo's" : "") << ") allow "
+      << number(every_max) << " ("
       << number(every_max / N) << " x fewer couplings); the stability map measured u within 1 % up to "
       << "acoustic Courant number 3 and 2 servo correction times (docs/speed-accuracy.md)";
     out.push_back(w.str());
