@@ -41,4 +41,8 @@ if(GRAINLAB_PYTHON3)
   add_test(NAME experiments_generated
     COMMAND ${GRAINLAB_PYTHON3} ${PROJECT_SOURCE_DIR}/apps/experiments/make_undrained.py --check)
   set_tests_properties(experiments_generated PROPERTIES TIMEOUT 60)
+  # the sweeps of docs/speed-accuracy.md, from the small undrained default the same way
+  add_test(NAME sweeps_generated
+    COMMAND ${GRAINLAB_PYTHON3} ${PROJECT_SOURCE_DIR}/apps/experiments/make_sweeps.py --check)
+  set_tests_properties(sweeps_generated PROPERTIES TIMEOUT 60)
 endif()
