@@ -101,3 +101,16 @@ TEST(InputErrors, OutOfRangeMaterialNumbersArePrintedAsGiven) {
   msg = run_error(d);
   EXPECT_NE(msg.find("/materials/sand/restitution: 1.0000001 is outside (0, 1]"), std::string::npos) << msg;
 }
+
+// A misspelled metric in an `until` would never fire: once the stage's components have
+// had 10000 steps to publish it, the run stops with the pointer and the names published.
+TEST(InputErrors, AnUntilOnAMetricNobodyPublishesStopsTheRun) {
+  json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+  d["stages"][0]["until"] = {{"any", {{{"metric", "kinetic_energi"}, {"below", 1e-12}}}}};
+  const auto msg = run_error(d);
+  EXPECT_NE(msg.find("/stages/0/until/any/0/metric: no component of stage 's' has published the metric "
+                     "'kinetic_energi' in 10000 steps; published: "),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("kinetic_energy"), std::string::npos) << msg;  // the list names the right one
+}

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "../../framework/src/scheduler/checkpoint.hpp"
+#include "../../framework/src/scheduler/end_condition.hpp"
 #include "../results/h5_read.hpp"
 #include "engine_fixture.hpp"
 #include "grainlab/errors.hpp"
@@ -299,4 +300,21 @@ TEST(Scheduler, UndrainedDefaultResumesBitIdentically) {
   }
   // sheared undrained: at 0.5 % the early positive excess pore pressure (~+50 kPa)
   EXPECT_GT(a.at("metrics").at("u").get<double>(), 1e4);
+}
+
+// Whether an end condition ends by itself (the scheduler warns when a stage's does not and it
+// has no max_steps), and the metrics it reads with their pointers.
+TEST(EndCondition, BoundedAndTheMetricsItReads) {
+  using detail::parse_end_condition;
+  EXPECT_TRUE(parse_end_condition({{"steps", 5}}, "/u").bounded);
+  EXPECT_TRUE(parse_end_condition({{"time", 1e-3}}, "/u").bounded);
+  EXPECT_FALSE(parse_end_condition({{"metric", "q"}, {"above", 1}}, "/u").bounded);
+  const json any = {{"any", {{{"metric", "q"}, {"above", 1}}, {{"steps", 9}}}}};
+  const json all = {{"all", {{{"metric", "q"}, {"above", 1}}, {{"steps", 9}}}}};
+  EXPECT_TRUE(parse_end_condition(any, "/u").bounded);
+  EXPECT_FALSE(parse_end_condition(all, "/u").bounded);  // the metric must hold as well
+  const auto c = parse_end_condition(all, "/u");
+  ASSERT_EQ(c.metrics.size(), 1u);
+  EXPECT_EQ(c.metrics[0].first, "q");
+  EXPECT_EQ(c.metrics[0].second, "/u/all/0/metric");
 }

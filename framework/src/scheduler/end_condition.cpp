@@ -19,11 +19,13 @@ EndCondition parse_end_condition(const json& u, const std::string& ptr) {
     c.done = [n](const SimState& s, double) { return s.stage_step >= n; };
     c.progress = [n](const SimState& s, double) { return n > 0 ? double(s.stage_step) / n : 1.0; };
     c.text = std::to_string(n) + " steps";
+    c.bounded = true;
   } else if (u.contains("time")) {
     const double t = u.at("time").get<double>();
     c.done = [t](const SimState&, double st) { return st >= t * (1 - 1e-12); };
     c.progress = [t](const SimState&, double st) { return t > 0 ? st / t : 1.0; };
-    c.text = "stage time " + std::to_string(t) + " s";
+    c.text = "stage time " + number_text(t) + " s";
+    c.bounded = true;
   } else if (u.contains("metric")) {
     const std::string m = u.at("metric").get<std::string>();
     const bool above = u.contains("above");
@@ -48,6 +50,7 @@ EndCondition parse_end_condition(const json& u, const std::string& ptr) {
       return std::clamp((it->second - *start) / span, 0.0, 1.0);
     };
     c.text = m + (above ? " >= " : " <= ") + number_text(v);
+    c.metrics.emplace_back(m, ptr + "/metric");
   } else if (u.contains("any") || u.contains("all")) {
     const bool any = u.contains("any");
     const json& list = u.at(any ? "any" : "all");
@@ -70,7 +73,12 @@ EndCondition parse_end_condition(const json& u, const std::string& ptr) {
       }
       return best > 1.5 ? -1.0 : best;
     };
-    for (auto& p : parts) c.text += (c.text.empty() ? "" : (any ? " or " : " and ")) + p.text;
+    c.bounded = !any;
+    for (auto& p : parts) {
+      c.text += (c.text.empty() ? "" : (any ? " or " : " and ")) + p.text;
+      c.metrics.insert(c.metrics.end(), p.metrics.begin(), p.metrics.end());
+      c.bounded = any ? (c.bounded || p.bounded) : (c.bounded && p.bounded);
+    }
   } else {
     throw InputError(ptr + ": unknown end condition; use steps, time, metric, any or all");
   }

@@ -2,6 +2,8 @@
 // A stage's `until`: steps, stage time, a metric crossing a value, or any/all of those.
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "grainlab/params.hpp"
 #include "grainlab/state.hpp"
@@ -13,6 +15,11 @@ struct EndCondition {
   // Fraction of the way to the end in [0, 1] (for progress lines); < 0 when unknown.
   std::function<double(const SimState&, double stage_time)> progress;
   std::string text;  // human-readable, for logs
+  // The metrics it reads, with the pointer of each condition (a misspelled name never
+  // fires: the scheduler checks they are published), and whether it ends by itself in a
+  // finite number of steps (steps or time; any: one part; all: every part).
+  std::vector<std::pair<std::string, std::string>> metrics;
+  bool bounded = false;
 };
 
 // `pointer` is the JSON pointer of the `until` node (for error messages).

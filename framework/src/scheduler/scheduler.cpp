@@ -32,6 +32,11 @@
 namespace grainlab {
 namespace {
 
+// Steps a stage's metrics have to appear before an end condition on a missing one is an
+// input error: sink/macro_stress publishes every metrics_every steps (100 by default, at
+// most this many).
+constexpr std::int64_t kMetricGrace = 10000;
+
 std::atomic<bool> g_interrupted{false};
 std::atomic<bool> g_checkpoint_requested{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
@@ -479,6 +484,10 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     check_component_limits(active, s, auto_dt);
     const auto cond = detail::parse_end_condition(st.at("until"), sptr + "/until");
     const std::int64_t max_steps = st.value("max_steps", std::int64_t(-1));
+    if (!cond.bounded && max_steps < 0 && !opt.probe_only)
+      std::cerr << "[grainlab] warning: stage '" << s.stage << "' (" << sptr << ") has no upper bound on its steps: it "
+                << "ends only when " << cond.text << "; give " << sptr << "/max_steps (or a steps or time "
+                << "condition under any) so that a condition that never holds cannot run forever\n";
     const bool continue_at_max = st.value("on_max_steps", std::string("fail")) == "continue";
     log("stage '" + s.stage + "' until " + cond.text + " (" + std::to_string(s.particles.size()) +
         " particles)");
@@ -604,6 +613,17 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
                        "; results so far are in " + rec.path());
       }
       stepper.step();
+      // A metric the end condition reads must be published by then: the sinks that
+      // publish at intervals have had kMetricGrace steps (a misspelled name never fires).
+      if (s.stage_step == kMetricGrace)
+        for (const auto& [name, where] : cond.metrics)
+          if (!s.metrics.count(name)) {
+            std::string have;
+            for (const auto& kv : s.metrics) have += (have.empty() ? "" : ", ") + kv.first;
+            throw InputError(where + ": no component of stage '" + s.stage + "' has published the metric '" + name +
+                             "' in " + std::to_string(s.stage_step) + " steps; published: " + have +
+                             " (docs/results.md, \"Metrics\")");
+          }
       if (snap_every > 0 && s.step % snap_every == 0) rec.snapshot(s, s.stage);
       if (flush_every > 0 && s.step % flush_every == 0) rec.flush();
       progress.update(cond.progress(s, s.time - stage_t0), s.step);

@@ -143,8 +143,9 @@ static grainlab::PluginInfo info() {
          "loose sample compacting is never quasi-static)")
            .def(""),
        P("metrics_every", ParamType::Integer, "steps",
-         "interval of the published metrics I_uf, coordination, void_ratio and the interior's")
-           .def(100).min(1),
+         "interval of the published metrics I_uf, coordination, void_ratio and the interior's "
+         "(at most 10000: an end condition on a metric not published within 10000 steps is an input error)")
+           .def(100).min(1).max(10000),
        P("interior_margin", ParamType::Number, "d50", "distance of the interior volume's faces "
          "inside the walls' faces").def(1.0).min(0)});
 }
