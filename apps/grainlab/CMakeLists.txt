@@ -1,5 +1,5 @@
 # The grainlab executable (bin/grainlab in the build tree and the install prefix).
-add_executable(grainlab main.cpp listing.cpp advise_command.cpp sweep_command.cpp sweep_files.cpp sweep_runner.cpp
+add_executable(grainlab main.cpp listing.cpp advise_command.cpp busy_machine.cpp sweep_command.cpp sweep_files.cpp sweep_runner.cpp
   sweep_summary.cpp results_peek.cpp slurm_submit.cpp)
 target_link_libraries(grainlab PRIVATE grainlab_core CLI11::CLI11 ${HDF5_C_LIBRARIES})
 target_include_directories(grainlab SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})

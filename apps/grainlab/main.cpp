@@ -19,6 +19,7 @@
 
 #include "listing.hpp"
 #include "advise_command.hpp"
+#include "busy_machine.hpp"
 #include "sweep_command.hpp"
 
 namespace fs = std::filesystem;
@@ -67,6 +68,7 @@ std::string plot_script(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cli::wait_passively_if_busy(argc, argv);  // before OpenMP starts its threads
   CLI::App app{"grainlab: CFD-DEM virtual laboratory tests on granular soils", "grainlab"};
   app.set_version_flag("--version", std::string("grainlab ") + kVersion + " (git " + git_revision() +
                                         ", plugin ABI " + std::to_string(kAbiVersion) + ")");
