@@ -39,6 +39,26 @@ double rk4_restitution(double e, bool limit) {
   }
 }
 
+struct Impact {
+  double rebound;  // vz / v at the end
+  bool ended;      // the overlap closed (the sphere left the wall)
+};
+
+Impact impact(double e, bool limit, long steps = 20000) {
+  ct::Scene sc;
+  const auto sand = sc.material(
+      "sand", {{"E", 1e8}, {"nu", 0.3}, {"restitution", e}, {"mu_s", 0.0}});
+  sc.sphere(1, {0, 0, R + 1e-6}, R, rho, sand, {0, 0, -v});
+  sc.wall("floor", {0, 0, 1}, 0.0, sand);
+  sc.add_model("contact/hertz_mindlin", {{"limit_force", limit}});
+  const double m = ct::sphere_mass(R, rho);
+  const auto h = ct::hertz_impact(m, R, ct::e_star(1e8, 0.3, 1e8, 0.3), v);
+  sc.start(h.t_c / 2000);
+  auto& P = sc.s.particles;
+  const auto c = ct::collide(sc, [&] { return R - P.z[0]; }, [&] { return 0.0; }, steps);
+  return {P.vz[0] / v, c.ended};
+}
+
 double achieved(double e, bool limit) {
   ct::Scene sc;
   const auto sand = sc.material(
@@ -77,6 +97,21 @@ TEST(Restitution, ClippedForceGivesHigherE) {
   const double half = achieved(0.5, true);  // docs/paper.md: about 0.55 for e = 0.5
   EXPECT_GT(half, 0.54);
   EXPECT_LT(half, 0.56);
+}
+
+// e = 0, perfectly plastic: the damping takes its limit beta = -1 (ln e -> -infinity). With
+// attraction allowed the damping law's e is exact, so the sphere must not leave the wall:
+// after 10 contact times it still touches it and moves at under 1e-3 of its impact speed
+// (measured 4.8e-5). e = 1e-6 (beta = -0.975) is the same within the 2e-3 of velocity
+// Verlet at 2000 steps per contact: the range is continuous at its end.
+TEST(Restitution, ZeroIsThePerfectlyPlasticLimit) {
+  const Impact zero = impact(0.0, false);
+  std::printf("e = 0: contact ended %d, vz / v = %.3g after 10 contact times\n", zero.ended, zero.rebound);
+  EXPECT_FALSE(zero.ended);
+  EXPECT_LT(std::abs(zero.rebound), 1e-3);
+  const Impact tiny = impact(1e-6, false);
+  std::printf("e = 1e-6: contact ended %d, rebound %.3g\n", tiny.ended, tiny.rebound);
+  EXPECT_LT(std::abs(tiny.rebound), 2e-3);
 }
 
 }  // namespace

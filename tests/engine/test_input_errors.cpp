@@ -114,3 +114,21 @@ TEST(InputErrors, AnUntilOnAMetricNobodyPublishesStopsTheRun) {
       << msg;
   EXPECT_NE(msg.find("kinetic_energy"), std::string::npos) << msg;  // the list names the right one
 }
+
+// validate refuses what run would: a material's physical ranges are in the schema (the
+// contact models' own checks stay as the second line), so a negative density no longer
+// passes the time-step guard with an infinite critical step and blows up at step 2,040.
+TEST(InputErrors, MaterialRangesAreCheckedByValidate) {
+  json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+  d["materials"]["sand"]["density"] = -2670;
+  d["materials"]["sand"]["nu"] = 0.5;
+  d["materials"]["sand"]["restitution"] = 0;  // allowed: the perfectly plastic limit
+  const auto errors = validate_experiment(d, test::registry());
+  const std::string all = InputError::join(errors);
+  EXPECT_NE(all.find("/materials/sand/density"), std::string::npos) << all;
+  EXPECT_NE(all.find("/materials/sand/nu"), std::string::npos) << all;
+  EXPECT_EQ(all.find("restitution"), std::string::npos) << all;
+  d["materials"]["sand"]["density"] = 2670;
+  d["materials"]["sand"]["nu"] = 0.22;
+  EXPECT_EQ(run_error(d), "");  // e = 0 runs
+}

@@ -106,9 +106,32 @@ json component_schema(const Registry& reg) {
   return c;
 }
 
+// A material's properties: the ones the shipped contact models and generators read, with
+// their physical ranges (so validate refuses what run would), and any other number a
+// plugin may read.
+json material_properties() {
+  auto range = [](std::string doc, json bounds) {
+    json s = {{"type", "number"}, {"description", std::move(doc)}};
+    s.update(bounds);
+    return s;
+  };
+  json props = {
+      {"E", range("Young's modulus, Pa", {{"exclusiveMinimum", 0}})},
+      {"nu", range("Poisson's ratio", {{"exclusiveMinimum", -1}, {"exclusiveMaximum", 0.5}})},
+      {"density", range("grain density, kg/m^3", {{"exclusiveMinimum", 0}})},
+      {"restitution", range("coefficient of restitution (0: perfectly plastic, the damping's limit)",
+                            {{"minimum", 0}, {"maximum", 1}})},
+      {"mu_s", range("sliding friction coefficient", {{"minimum", 0}})},
+      {"mu_r", range("rolling friction coefficient", {{"minimum", 0}})},
+      {"eta_r", range("rolling damping ratio", {{"minimum", 0}})},
+      {"beta_r", range("rolling stiffness coefficient", {{"minimum", 0}})}};
+  return {{"type", "object"}, {"properties", props}, {"additionalProperties", {{"type", "number"}}},
+          {"description", "property -> value (E, nu, density, restitution, mu_s, ...)"}};
+}
+
 json stage_schema() {
   json props_override = {{"type", "object"},
-                         {"additionalProperties", {{"type", "object"}, {"additionalProperties", {{"type", "number"}}}}},
+                         {"additionalProperties", material_properties()},
                          {"description", "material -> property -> value during this stage"}};
   return obj({{"name", {{"type", "string"}, {"minLength", 1}}},
               {"components", {{"type", "array"}, {"items", {{"type", "string"}}}, {"uniqueItems", true},
@@ -156,8 +179,7 @@ json sweep_schema() {
 }  // namespace
 
 json experiment_schema(const Registry& reg) {
-  json material = {{"type", "object"}, {"additionalProperties", {{"type", "number"}}},
-                   {"description", "property -> value (E, nu, density, restitution, mu_s, ...)"}};
+  json material = material_properties();
   json outputs = obj({{"snapshots_every_steps", with_default({{"type", "integer"}, {"minimum", 0}}, 0)},
                       {"checkpoint", with_default({{"type", "boolean"}}, true)},
                       {"flush_every_steps", {{"type", "integer"}, {"minimum", 1}}}});

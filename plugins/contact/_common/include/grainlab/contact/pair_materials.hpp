@@ -53,14 +53,17 @@ inline double g_star(const Elastic& a, const Elastic& b) {
 inline double geometric_mean(double a, double b) { return std::sqrt(a * b); }
 
 // beta = ln e / sqrt(ln^2 e + pi^2) (<= 0; 0 for e = 1).
+// ln e / sqrt(ln^2 e + pi^2); at e = 0 its limit, -1 (ln e -> -infinity): the critically
+// damped linear oscillator, the perfectly plastic end of the range.
 inline double restitution_beta(double e) {
+  if (e == 0) return -1.0;
   const double le = std::log(e);
   return le / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
 }
 
-// Restitution read with its physical range (0, 1]: e = 0 would make ln e infinite.
+// Restitution read with its physical range [0, 1] (0 through restitution_beta's limit).
 inline double read_restitution(const Materials& m, std::size_t k) {
-  return read_bounded(m, k, "restitution", 0.0, 1.0, true);
+  return read_bounded(m, k, "restitution", 0.0, 1.0);
 }
 
 }  // namespace grainlab::contact
