@@ -101,13 +101,26 @@ TEST(Kernels, MaterialErrorsNameThePointer) {
     EXPECT_NE(std::string(e.what()).find("/materials/sand/mu_s"), std::string::npos) << e.what();
   }
   sc.s.materials.props[0]["mu_s"] = 0.5;
-  sc.s.materials.props[0]["restitution"] = 0.0;  // ln 0: no finite damping
+  sc.s.materials.props[0]["restitution"] = 0.0;  // the perfectly plastic limit: allowed
+  EXPECT_NO_THROW(hm.m->materials_changed(sc.s.materials, sc.s.walls));
+  sc.s.materials.props[0]["restitution"] = 1.0000001;  // numbers as given, not to_string's
   try {
     hm.m->materials_changed(sc.s.materials, sc.s.walls);
     FAIL();
   } catch (const grainlab::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/materials/sand/restitution"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/materials/sand/restitution: 1.0000001 is outside [0, 1]"), std::string::npos)
+        << e.what();
   }
+  sc.s.materials.props[0]["restitution"] = 0.5;
+  sc.s.materials.props[0]["mu_s"] = -1e-9;
+  try {
+    hm.m->materials_changed(sc.s.materials, sc.s.walls);
+    FAIL();
+  } catch (const grainlab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/materials/sand/mu_s: -1e-09 is outside [0, inf)"), std::string::npos)
+        << e.what();
+  }
+  sc.s.materials.props[0]["mu_s"] = 0.5;
   auto ep = ct::make_model("contact/epsd_rolling", {{"stiffness", "epsd3"}}, sc.s);
   sc.s.materials.props[0]["restitution"] = 0.5;
   sc.s.materials.props[0]["mu_r"] = 0.3;

@@ -90,16 +90,18 @@ TEST(InputErrors, CsvParticleOutsideTheBoxIsNamed) {
 }
 
 // Numbers in messages read back as the value given: shortest round-trip text, never
-// std::to_string's six decimals ("-0.000000 is outside [0.000000, inf)" for -1e-9).
+// std::to_string's six decimals ("-0.000000 is outside [0.000000, inf)" for -1e-9). The
+// schema's message here; the contact model's own (the second line) in
+// Kernels.MaterialErrorsNameThePointer.
 TEST(InputErrors, OutOfRangeMaterialNumbersArePrintedAsGiven) {
   json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
   d["materials"]["sand"]["mu_s"] = -1e-9;
   auto msg = run_error(d);
-  EXPECT_NE(msg.find("/materials/sand/mu_s: -1e-09 is outside [0, inf)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("/materials/sand/mu_s: must be >= 0 (got -1e-09)"), std::string::npos) << msg;
   d["materials"]["sand"]["mu_s"] = 0.5;
   d["materials"]["sand"]["restitution"] = 1.0000001;
   msg = run_error(d);
-  EXPECT_NE(msg.find("/materials/sand/restitution: 1.0000001 is outside (0, 1]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("/materials/sand/restitution: must be <= 1 (got 1.0000001)"), std::string::npos) << msg;
 }
 
 // A misspelled metric in an `until` would never fire: once the stage's components have
