@@ -134,3 +134,42 @@ TEST(InputErrors, MaterialRangesAreCheckedByValidate) {
   d["materials"]["sand"]["nu"] = 0.22;
   EXPECT_EQ(run_error(d), "");  // e = 0 runs
 }
+
+// CSV import reads what is written, or says where it is not: every cell a whole finite
+// decimal number, ids whole and unique (two particles with one id never touched: the
+// contact list keys pairs by id), and a material column of material names.
+TEST(InputErrors, CsvCellsAreStrictAndIdsUnique) {
+  const fs::path csv = fs::temp_directory_path() / ("grainlab_strict_" + std::to_string(::getpid()) + ".csv");
+  const std::string head = "id,x,y,z,radius,density,vx,vy,vz,wx,wy,wz\n";
+  auto with = [&](const std::string& rows) {
+    std::ofstream(csv) << head << rows;
+    json d = doc_with({});
+    d["components"][0] = {{"id", "gen"}, {"plugin", "generator/csv_import"},
+                          {"params", {{"file", csv.string()}, {"material", "sand"}}}};
+    return run_error(d);
+  };
+  const std::string ok = "1,0.005,0.005,0.005,0.0005,2670,0,0,0,0,0,0\n";
+  EXPECT_EQ(with(ok), "");
+  auto expect = [&](const std::string& row, const std::string& part) {
+    const std::string msg = with(ok + row);
+    EXPECT_NE(msg.find(part), std::string::npos) << row << " -> " << msg;
+  };
+  expect("1,0.007,0.005,0.005,0.0005,2670,0,0,0,0,0,0\n", ":3: duplicate id 1 (also on line 2)");
+  expect("2,0.0125abc,0.005,0.005,0.0005,2670,0,0,0,0,0,0\n", ":3: column 2 is not a finite decimal number ('0.0125abc')");
+  expect("2,0x1p-7,0.005,0.005,0.0005,2670,0,0,0,0,0,0\n", ":3: column 2 is not a finite decimal number ('0x1p-7')");
+  expect("2,nan,0.005,0.005,0.0005,2670,0,0,0,0,0,0\n", ":3: column 2 is not a finite decimal number ('nan')");
+  expect("2,0.005,inf,0.005,0.0005,2670,0,0,0,0,0,0\n", ":3: column 3 is not a finite decimal number ('inf')");
+  expect("6.7,0.007,0.005,0.005,0.0005,2670,0,0,0,0,0,0\n", ":3: id 6.7 is not a whole number");
+  // a material column: rows of two materials
+  std::ofstream(csv) << "id,x,y,z,radius,density,vx,vy,vz,wx,wy,wz,material\n"
+                     << "1,0.003,0.005,0.005,0.0005,2670,0,0,0,0,0,0,sand\n"
+                     << "2,0.007,0.005,0.005,0.0005,2670,0,0,0,0,0,0,glass\n";
+  json d = doc_with({});
+  d["materials"]["glass"] = d["materials"]["sand"];
+  d["components"][0] = {{"id", "gen"}, {"plugin", "generator/csv_import"}, {"params", {{"file", csv.string()}}}};
+  EXPECT_EQ(run_error(d), "");
+  std::ofstream(csv) << "id,x,y,z,radius,density,vx,vy,vz,wx,wy,wz,material\n"
+                     << "1,0.003,0.005,0.005,0.0005,2670,0,0,0,0,0,0,basalt\n";
+  EXPECT_NE(run_error(d).find(":2: column 13: unknown material 'basalt'"), std::string::npos) << run_error(d);
+  fs::remove(csv);
+}
