@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +69,9 @@ std::string plot_script(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A checkpoint request (kill -USR1) before the run's stepping has started has nothing to
+  // save: ignored, where its default action would kill the process (exit 138).
+  std::signal(SIGUSR1, SIG_IGN);
   cli::wait_passively_if_busy(argc, argv);  // before OpenMP starts its threads
   CLI::App app{"grainlab: CFD-DEM virtual laboratory tests on granular soils", "grainlab"};
   app.set_version_flag("--version", std::string("grainlab ") + kVersion + " (git " + git_revision() +

@@ -173,3 +173,18 @@ TEST(InputErrors, CsvCellsAreStrictAndIdsUnique) {
   EXPECT_NE(run_error(d).find(":2: column 13: unknown material 'basalt'"), std::string::npos) << run_error(d);
   fs::remove(csv);
 }
+
+// Stage names become checkpoint file names: a '/', a path escaping --out or a NUL is
+// refused by validate (it used to fail after the stage had run, or write outside --out).
+TEST(InputErrors, StageNamesAreSafeFileNames) {
+  for (const std::string& bad : std::vector<std::string>{"x/../../../escaped", "a/b", std::string("a\0b", 3), "..", ".hidden", "-rf"}) {
+    json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+    d["stages"][0]["name"] = bad;
+    d["stages"][0]["components"] = {"gen", "hertz"};
+    const std::string all = InputError::join(validate_experiment(d, test::registry()));
+    EXPECT_NE(all.find("/stages/0/name: not allowed here"), std::string::npos) << bad << ": " << all;
+  }
+  json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+  d["stages"][0]["name"] = "shear_b0.5-fine";
+  EXPECT_TRUE(validate_experiment(d, test::registry()).empty());
+}

@@ -133,7 +133,9 @@ json stage_schema() {
   json props_override = {{"type", "object"},
                          {"additionalProperties", material_properties()},
                          {"description", "material -> property -> value during this stage"}};
-  return obj({{"name", {{"type", "string"}, {"minLength", 1}}},
+  return obj({{"name", {{"type", "string"}, {"pattern", "^[A-Za-z0-9_][A-Za-z0-9_.-]{0,63}$"},
+                        {"description", "stage name, also in checkpoint file names: letters, digits, _ . - "
+                                        "(not first: . or -), at most 64"}}},
               {"components", {{"type", "array"}, {"items", {{"type", "string"}}}, {"uniqueItems", true},
                               {"description", "ids of the components active in this stage"}}},
               {"until", {{"$ref", "#/definitions/condition"}}},

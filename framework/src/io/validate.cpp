@@ -360,6 +360,12 @@ bool rewrite(const json& schema, const json& doc, Problem& p) {
     p.msg = (n.empty() ? "wrong number of elements" : n) + " (got " + std::to_string(v.size()) + ")";
     return true;
   }
+  if (starts(d, "Failed to match regex specified by 'pattern'")) {
+    p.msg = "not allowed here (got " + v.dump() + "): " +
+            (node && node->contains("description") ? (*node)["description"].get<std::string>()
+                                                    : "must match " + (node ? (*node)["pattern"].dump() : std::string("the pattern")));
+    return true;
+  }
   if (starts(d, "Object should have no fewer than")) { p.msg = "must not be empty"; return true; }
   if (starts(d, "String should be no fewer than")) { p.msg = "must not be empty"; return true; }
   if (starts(d, "Elements at indexes")) { p.msg = "each entry may appear only once (" + d + ")"; return true; }

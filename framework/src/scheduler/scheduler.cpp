@@ -323,15 +323,19 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
 
   g_interrupted = false;
   g_checkpoint_requested = false;
+  // SIGTERM (what a batch scheduler sends at its time limit) like Ctrl-C: a checkpoint,
+  // results flushed, exit 1 with the --resume command.
   auto old_handler = std::signal(SIGINT, on_sigint);
+  auto old_term = std::signal(SIGTERM, on_sigint);
   auto old_usr1 = std::signal(SIGUSR1, on_sigusr1);
   struct RestoreSignal {
-    decltype(old_handler) h, u;
+    decltype(old_handler) h, t, u;
     ~RestoreSignal() {
       std::signal(SIGINT, h);
+      std::signal(SIGTERM, t);
       std::signal(SIGUSR1, u);
     }
-  } restore_signal{old_handler, old_usr1};
+  } restore_signal{old_handler, old_term, old_usr1};
 
   // A checkpoint: at a stage end (next_stage = si + 1) or inside stage si.
   auto write_ckpt = [&](const fs::path& path, std::size_t next_stage, bool mid, double stage_t0) {
