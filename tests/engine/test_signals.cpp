@@ -104,3 +104,32 @@ TEST(Signals, EarlySigusr1DoesNotKill) {
   EXPECT_TRUE(WIFEXITED(st)) << "killed by signal " << (WIFSIGNALED(st) ? WTERMSIG(st) : 0) << " after " << sent;
   fs::remove_all(dir);
 }
+
+// Two runs with the same --out used to both exit 0 and leave one mixed results.h5: the
+// second is now refused (exit 2) while the first holds the folder, naming its pid; once
+// the first has ended (here by SIGTERM) the folder is free again.
+TEST(Signals, ASecondRunIntoABusyFolderIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("grainlab_lock_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const fs::path doc = long_doc(dir), out = dir / "out", log = dir / "log.txt";
+  const pid_t first = start(doc, out, log);
+  for (int i = 0; i < 200 && slurp(log).find("until 100000000 steps") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const pid_t second = start(doc, out, dir / "log2.txt");
+  int st = 0;
+  waitpid(second, &st, 0);
+  const std::string text = slurp(dir / "log2.txt");
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 2) << text;
+  EXPECT_NE(text.find("another grainlab run (pid " + std::to_string(first) + ") is writing into this folder"),
+            std::string::npos)
+      << text;
+  kill(first, SIGTERM);
+  waitpid(first, &st, 0);
+  std::string short_doc = slurp(doc);
+  short_doc.replace(short_doc.find("100000000"), 9, "10");
+  std::ofstream(dir / "short.json") << short_doc;
+  const pid_t third = start(dir / "short.json", out, dir / "log3.txt");
+  waitpid(third, &st, 0);
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << slurp(dir / "log3.txt");
+  fs::remove_all(dir);
+}

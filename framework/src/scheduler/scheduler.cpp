@@ -21,6 +21,7 @@
 
 #include "checkpoint.hpp"
 #include "end_condition.hpp"
+#include "folder_lock.hpp"
 #include "grainlab/dem_engine.hpp"
 #include "grainlab/errors.hpp"
 #include "grainlab/hdf5_recorder.hpp"
@@ -239,6 +240,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
   namespace fs = std::filesystem;
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   fs::create_directories(opt.out_dir);
+  const detail::FolderLock folder_lock(opt.out_dir);  // one run writes a folder at a time
   auto log = [&](const std::string& line) {
     if (!opt.quiet) std::cerr << "[grainlab] " << line << "\n";
   };
