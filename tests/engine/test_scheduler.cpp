@@ -318,3 +318,40 @@ TEST(EndCondition, BoundedAndTheMetricsItReads) {
   EXPECT_EQ(c.metrics[0].first, "q");
   EXPECT_EQ(c.metrics[0].second, "/u/all/0/metric");
 }
+
+// A checkpoint is input: arrays of different lengths (resume used to write past the end of
+// one), a non-finite value or a missing key are bad input naming what is wrong, before any
+// loop touches the particles.
+TEST(Scheduler, DamagedCheckpointsAreRefusedBeforeUse) {
+  const auto out = tmpdir("damaged");
+  json doc = small_doc();
+  doc["stages"][1]["until"] = {{"steps", 10}};
+  doc["stages"][2]["until"] = {{"steps", 10}};
+  run(doc, out.string());
+  const fs::path ck = out / "checkpoint_0_fall.cbor";
+  const json good = detail::read_checkpoint(ck.string());
+  auto resume_with = [&](const json& j) -> std::string {
+    const fs::path bad = out / "bad.cbor";
+    const auto bytes = json::to_cbor(j);
+    std::ofstream(bad, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    try {
+      run(doc, (out / "resumed").string(), bad.string());
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  json j = good;
+  j["particles"]["x"].erase(j["particles"]["x"].begin());
+  EXPECT_NE(resume_with(j).find("checkpoint: particles/x has 219 values for 220 particle ids"), std::string::npos);
+  j = good;
+  j["particles"]["mass"][3] = -1.0;
+  EXPECT_NE(resume_with(j).find("checkpoint: particles/mass[3] = -1 is not a valid value"), std::string::npos);
+  j = good;
+  j["particles"].erase("vz");
+  EXPECT_NE(resume_with(j).find("checkpoint: "), std::string::npos);
+  j = good;
+  j["particles"]["id"][1] = j["particles"]["id"][0];
+  EXPECT_NE(resume_with(j).find("duplicate id"), std::string::npos);
+  EXPECT_EQ(resume_with(good), "");  // the same file untouched resumes
+}

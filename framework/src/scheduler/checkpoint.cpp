@@ -1,12 +1,17 @@
 #include "checkpoint.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <set>
 
 #include "grainlab/errors.hpp"
+#include "grainlab/number_text.hpp"
 
 namespace grainlab::detail {
+
+void restore_state_checked(const json& j, SimState& s);
 
 // Particle fields as binary (the doubles' bytes, columns one after another): exact, and
 // a field of a million grains does not go through a million JSON numbers.
@@ -65,6 +70,29 @@ static void particles_from(const json& j, Particles& P) {
   get("tx", P.tx); get("ty", P.ty); get("tz", P.tz);
   get("radius", P.radius); get("mass", P.mass); get("inertia", P.inertia);
   P.material = j.at("material").get<std::vector<std::uint16_t>>();
+  // A checkpoint is input: every array one value per particle, finite, masses and radii
+  // positive, ids unique, before any loop indexes them (a short array was written past).
+  const std::size_t n = P.id.size();
+  const std::pair<const char*, const std::vector<double>*> arrays[] = {
+      {"x", &P.x},   {"y", &P.y},   {"z", &P.z},   {"vx", &P.vx}, {"vy", &P.vy}, {"vz", &P.vz},
+      {"wx", &P.wx}, {"wy", &P.wy}, {"wz", &P.wz}, {"fx", &P.fx}, {"fy", &P.fy}, {"fz", &P.fz},
+      {"tx", &P.tx}, {"ty", &P.ty}, {"tz", &P.tz}, {"radius", &P.radius}, {"mass", &P.mass},
+      {"inertia", &P.inertia}};
+  for (const auto& [name, v] : arrays) {
+    if (v->size() != n)
+      throw InputError("checkpoint: particles/" + std::string(name) + " has " + std::to_string(v->size()) +
+                       " values for " + std::to_string(n) + " particle ids; the file is damaged");
+    for (std::size_t a = 0; a < n; ++a)
+      if (!std::isfinite((*v)[a]) || ((name == std::string("radius") || name == std::string("mass") ||
+                                       name == std::string("inertia")) && !((*v)[a] > 0)))
+        throw InputError("checkpoint: particles/" + std::string(name) + "[" + std::to_string(a) + "] = " +
+                         number_text((*v)[a]) + " is not a valid value; the file is damaged");
+  }
+  if (P.material.size() != n)
+    throw InputError("checkpoint: particles/material has " + std::to_string(P.material.size()) + " values for " +
+                     std::to_string(n) + " particle ids; the file is damaged");
+  std::set<std::int64_t> ids(P.id.begin(), P.id.end());
+  if (ids.size() != n) throw InputError("checkpoint: particles/id holds a duplicate id; the file is damaged");
   P.inv_mass.resize(P.size());
   P.inv_inertia.resize(P.size());
   for (std::size_t a = 0; a < P.size(); ++a) {
@@ -120,6 +148,18 @@ json read_checkpoint(const std::string& path) {
 }
 
 void restore_state(const json& j, SimState& s) {
+  try {
+    restore_state_checked(j, s);
+  } catch (const json::exception& e) {  // a missing key or a wrong type: bad input, not a crash
+    throw InputError(std::string("checkpoint: ") + e.what() + "; the file is damaged or not from this grainlab");
+  }
+  for (std::uint16_t m : s.particles.material)
+    if (m >= s.materials.names.size())
+      throw InputError("checkpoint: a particle has material index " + std::to_string(m) + " of " +
+                       std::to_string(s.materials.names.size()) + " materials; resume with the same experiment");
+}
+
+void restore_state_checked(const json& j, SimState& s) {
   particles_from(j.at("particles"), s.particles);
   const json& walls = j.at("walls");
   if (walls.size() != s.walls.list.size())
