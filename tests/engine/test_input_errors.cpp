@@ -188,3 +188,12 @@ TEST(InputErrors, StageNamesAreSafeFileNames) {
   d["stages"][0]["name"] = "shear_b0.5-fine";
   EXPECT_TRUE(validate_experiment(d, test::registry()).empty());
 }
+
+// A generator in two stages adds its grains twice with the same ids (those pairs never
+// touched); the second generation is refused naming the generator and the stage.
+TEST(InputErrors, AGeneratorRunningAgainOnItsGrainsIsRefused) {
+  json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+  d["stages"].push_back({{"name", "again"}, {"components", {"gen", "hertz"}}, {"until", {{"steps", 5}}}});
+  const auto msg = run_error(d);
+  EXPECT_NE(msg.find("/components/0: after it generated in stage 'again', particle id "), std::string::npos) << msg;
+}

@@ -5,6 +5,8 @@
 // tested in piso_core_tests and darcy_core_tests.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -234,6 +236,10 @@ TEST(FieldSolvers, StatisticsPerCouplingAndResumeBetweenCouplings) {
     // ever coupled. A second stage with the fluid after: its start couples with dt = 0.
     doc["stages"].insert(doc["stages"].begin(), json{{"name", "rest"}, {"components", {"grain", "hertz"}},
                                                      {"until", {{"steps", 10}}}});
+    // the grains exist after "rest": the fluid's first stage must not generate them again
+    // (a second generation added the same 216 ids again; the scheduler now refuses it)
+    auto& first = doc["stages"][1]["components"];
+    first.erase(std::remove(first.begin(), first.end(), json("grain")), first.end());
     json more = doc["stages"][1];
     more["name"] = "settle_more";
     more["components"] = {"hertz", "liquid"};  // the grains are there already

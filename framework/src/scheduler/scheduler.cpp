@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "checkpoint.hpp"
@@ -404,6 +405,13 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       for (auto& [c, g] : generators) {
         s.metrics.set_writer(c->id);
         g->generate(s);
+        // Ids key the contact history: two grains with one id never touch each other.
+        std::set<std::int64_t> ids;
+        for (std::int64_t id : s.particles.id)
+          if (!ids.insert(id).second)
+            throw InputError(c->pointer + ": after it generated in stage '" + s.stage + "', particle id " +
+                             std::to_string(id) + " appears twice; a generator must not run again on grains "
+                             "that exist (remove it from the later stage) and ids must be unique");
       }
     for (ContactModel* m : contacts) m->materials_changed(s.materials, s.walls);
     engine.set_contact_models(contacts);
