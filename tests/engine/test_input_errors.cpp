@@ -192,7 +192,10 @@ TEST(InputErrors, StageNamesAreSafeFileNames) {
 // A generator in two stages adds its grains twice with the same ids (those pairs never
 // touched); the second generation is refused naming the generator and the stage.
 TEST(InputErrors, AGeneratorRunningAgainOnItsGrainsIsRefused) {
-  json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+  const fs::path csv = fs::temp_directory_path() / ("grainlab_twice_" + std::to_string(::getpid()) + ".csv");
+  std::ofstream(csv) << "id,x,y,z,radius,density,vx,vy,vz,wx,wy,wz\n1,0.005,0.005,0.005,0.0005,2670,0,0,0,0,0,0\n";
+  json d = doc_with({});
+  d["components"][0] = {{"id", "gen"}, {"plugin", "generator/csv_import"}, {"params", {{"file", csv.string()}}}};
   d["stages"].push_back({{"name", "again"}, {"components", {"gen", "hertz"}}, {"until", {{"steps", 5}}}});
   const auto msg = run_error(d);
   EXPECT_NE(msg.find("/components/0: after it generated in stage 'again', particle id "), std::string::npos) << msg;
