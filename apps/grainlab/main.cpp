@@ -196,6 +196,10 @@ int main(int argc, char** argv) {
   } catch (const RunError& e) {
     std::cerr << "run failed: " << e.what() << "\n";
     return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "run failed: out of memory (the scene, its contacts or a solver's matrices did not fit; fewer "
+                 "particles or cells, or a machine with more memory)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "run failed: " << e.what() << "\n";
     return 1;

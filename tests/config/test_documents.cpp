@@ -154,3 +154,17 @@ TEST(Overrides, ErrorsNameThePointer) {
   EXPECT_HAS(input_error([&] { apply_override(d, "/dem/dt"); }), "expected /json/pointer=value");
   EXPECT_EQ(d["dem"]["dt"], 1e-6);  // failed overrides change nothing
 }
+
+// Values past what the loader can hold are bad input with the place and the limit (they
+// were "run failed: [json.exception.out_of_range...]" with exit 1).
+TEST(Documents, OutOfRangeNumbersAndIndicesAreBadInput) {
+  auto p = cfgtest::temp_file("huge.json", "{\"experiment\": \"x\", \"dem\": {\"dt\": 1e400}}\n");
+  std::string e = input_error([&] { load_document(p); });
+  EXPECT_HAS(e, p + ": invalid JSON: number overflow parsing '1e400'; numbers must fit a double");
+  json doc = {{"components", json::array({json::object()})}};
+  EXPECT_HAS(input_error([&] { apply_override(doc, "/components/0/x=1e999"); }), "'1e999' is past a double's range");
+  EXPECT_HAS(input_error([&] { apply_override(doc, "/components/999999999999999999999/x=1"); }),
+             "/components/999999999999999999999 does not exist in the document");
+  EXPECT_HAS(input_error([&] { apply_override(doc, "/components/99999999999999999999=1"); }),
+             "is an array of 1 elements");
+}

@@ -38,6 +38,9 @@ json load_document(const std::string& path) {
     throw InputError(path + ": unknown document type; expected a .json or .xml file");
   try {
     return json::parse(text);
+  } catch (const json::out_of_range& e) {  // a number past double's range: 1e400
+    throw InputError(path + ": invalid JSON: " + std::string(e.what()).substr(std::string(e.what()).find(']') + 2) +
+                     "; numbers must fit a double (|x| < 1.8e308)");
   } catch (const json::parse_error& e) {
     // nlohmann reports the byte after the offending token; point at the token itself.
     std::size_t at = e.byte > 0 ? e.byte - 1 : 0;
@@ -66,12 +69,20 @@ void apply_override(json& doc, const std::string& assignment) {
   json value;
   try {
     value = json::parse(value_text);  // 0.3, true, [1,2], {"a":1}, "quoted"
+  } catch (const json::out_of_range&) {
+    throw InputError(where + ": '" + value_text + "' is past a double's range (|x| < 1.8e308)");
   } catch (const json::parse_error&) {
     value = value_text;  // anything else is a plain string: --set /experiment=run7
   }
   json::json_pointer parent = ptr.parent_pointer();
   std::string last = ptr.back();
-  if (!doc.contains(parent))
+  bool has_parent = false;
+  try {
+    has_parent = doc.contains(parent);
+  } catch (const json::exception&) {  // an array index past any size_t: 999999999999999999999
+    has_parent = false;
+  }
+  if (!has_parent)
     throw InputError(where + ": " + parent.to_string() + " does not exist in the document");
   json& p = doc[parent];
   if (p.is_object()) {
@@ -79,7 +90,7 @@ void apply_override(json& doc, const std::string& assignment) {
   } else if (p.is_array()) {
     if (last == "-") { p.push_back(std::move(value)); return; }
     std::size_t idx = 0;
-    bool numeric = !last.empty() && last.find_first_not_of("0123456789") == std::string::npos;
+    bool numeric = !last.empty() && last.size() < 19 && last.find_first_not_of("0123456789") == std::string::npos;
     if (numeric) idx = std::stoul(last);
     if (!numeric || idx >= p.size())
       throw InputError(where + ": " + parent.to_string() + " is an array of " + std::to_string(p.size()) +
