@@ -168,3 +168,22 @@ TEST(Documents, OutOfRangeNumbersAndIndicesAreBadInput) {
   EXPECT_HAS(input_error([&] { apply_override(doc, "/components/99999999999999999999=1"); }),
              "is an array of 1 elements");
 }
+
+// Hostile documents: a key twice in one JSON object (the parser kept the last silently),
+// nesting that overflowed the stack (JSON at 1e5 levels, XML at 30,000), end conditions
+// nested past 16 levels (their memory doubled per level): each is bad input with its place.
+TEST(Documents, DuplicateKeysAndDeepNestingAreBadInput) {
+  auto dup = cfgtest::temp_file("dup.json", R"({"experiment": "a", "dem": {"dt": 1e-6, "dt": 2e-6}})");
+  EXPECT_HAS(input_error([&] { load_document(dup); }), dup + ": invalid JSON: key 'dt' appears twice in one object");
+  std::string deep;
+  for (int i = 0; i < 100000; ++i) deep += "{\"a\":";
+  deep += "1";
+  deep += std::string(100000, '}');
+  auto dj = cfgtest::temp_file("deep.json", deep);
+  EXPECT_HAS(input_error([&] { load_document(dj); }), "nested more than 256 levels deep");
+  std::string xml = "<grainlab>";
+  for (int i = 0; i < 30000; ++i) xml += "<a>";
+  for (int i = 0; i < 30000; ++i) xml += "</a>";
+  xml += "</grainlab>";
+  EXPECT_HAS(input_error([&] { xml_to_json(xml, "deep.xml"); }), "nested more than 256 levels deep");
+}

@@ -200,3 +200,18 @@ TEST(InputErrors, AGeneratorRunningAgainOnItsGrainsIsRefused) {
   const auto msg = run_error(d);
   EXPECT_NE(msg.find("/components/0: after it generated in stage 'again', particle id "), std::string::npos) << msg;
 }
+
+// Nested any/all: memory used to double per level (depth 22: 2 GB) and validate called them
+// valid; past 16 levels validate refuses them with the place.
+TEST(InputErrors, EndConditionsNestedTooDeepAreRefused) {
+  json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+  json u = {{"steps", 5}};
+  for (int i = 0; i < 22; ++i) u = {{"any", {u, {{"steps", 6}}}}};
+  d["stages"][0]["until"] = u;
+  const std::string all = InputError::join(validate_experiment(d, test::registry()));
+  EXPECT_NE(all.find("end conditions nested more than 16 levels deep"), std::string::npos) << all;
+  u = {{"steps", 5}};
+  for (int i = 0; i < 12; ++i) u = {{"all", {u, {{"steps", 6}}}}};
+  d["stages"][0]["until"] = u;
+  EXPECT_EQ(run_error(d), "");  // 12 levels: fine, and cheap
+}

@@ -1,12 +1,36 @@
 // Reading documents (JSON or XML by extension), writing JSON text, and --set overrides.
+#include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "grainlab/errors.hpp"
 #include "grainlab/experiment.hpp"
 
 namespace grainlab {
 namespace {
+
+// The deepest [ / { nesting of a JSON text, strings skipped: checked before parsing.
+std::size_t nesting_depth(const std::string& text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -29,6 +53,44 @@ std::string line_col(const std::string& text, std::size_t byte) {
   return std::to_string(line) + ":" + std::to_string(col);
 }
 
+// JSON as written, or an error naming the place: a key given twice in one object (the
+// parser would keep the last silently) and nesting past kMaxDepth (a recursive descent
+// deeper than that overflowed the stack at 1e5 levels).
+constexpr std::size_t kMaxDepth = 256;
+json parse_checked(const std::string& text, const std::string& path) {
+  std::vector<std::set<std::string>> keys;  // one per open object
+  std::vector<bool> is_object;
+  std::string problem;
+  auto cb = [&](int depth, json::parse_event_t ev, json& parsed) {
+    if (!problem.empty()) return true;
+    switch (ev) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        if (std::size_t(depth) >= kMaxDepth)
+          problem = "nested more than " + std::to_string(kMaxDepth) + " levels deep";
+        is_object.push_back(ev == json::parse_event_t::object_start);
+        keys.emplace_back();
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!keys.empty()) keys.pop_back(), is_object.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
+          problem = "key '" + parsed.get<std::string>() + "' appears twice in one object";
+        break;
+      default:
+        break;
+    }
+    return true;
+  };
+  if (nesting_depth(text) >= kMaxDepth)  // before the parser recurses that deep
+    throw InputError(path + ": invalid JSON: nested more than " + std::to_string(kMaxDepth) + " levels deep");
+  json doc = json::parse(text, cb);
+  if (!problem.empty()) throw InputError(path + ": invalid JSON: " + problem);
+  return doc;
+}
+
 }  // namespace
 
 json load_document(const std::string& path) {
@@ -37,7 +99,7 @@ json load_document(const std::string& path) {
   if (!ends_with(path, ".json"))
     throw InputError(path + ": unknown document type; expected a .json or .xml file");
   try {
-    return json::parse(text);
+    return parse_checked(text, path);
   } catch (const json::out_of_range& e) {  // a number past double's range: 1e400
     throw InputError(path + ": invalid JSON: " + std::string(e.what()).substr(std::string(e.what()).find(']') + 2) +
                      "; numbers must fit a double (|x| < 1.8e308)");

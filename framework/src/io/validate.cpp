@@ -148,8 +148,12 @@ struct Checker {
       add(ptr, "a metric interval needs both \"metric\" and \"delta\"");
   }
 
-  void condition(const json& c, const std::string& ptr) {
+  void condition(const json& c, const std::string& ptr, int depth = 0) {
     if (!c.is_object()) return;
+    if (depth > 16) {  // the scheduler's limit too (end_condition.cpp)
+      add(ptr, "end conditions nested more than 16 levels deep; flatten the any/all");
+      return;
+    }
     std::vector<std::string> kinds;
     for (auto k : {"steps", "time", "metric", "any", "all"})
       if (c.contains(k)) kinds.push_back(k);
@@ -164,7 +168,8 @@ struct Checker {
       if (!metric && c.contains(k)) add(ptr + "/" + k, "only valid together with \"metric\"");
     for (auto k : {"any", "all"})
       if (c.contains(k) && c[k].is_array())
-        for (std::size_t i = 0; i < c[k].size(); ++i) condition(c[k][i], ptr + "/" + k + "/" + std::to_string(i));
+        for (std::size_t i = 0; i < c[k].size(); ++i)
+          condition(c[k][i], ptr + "/" + k + "/" + std::to_string(i), depth + 1);
   }
 
   void stages() {

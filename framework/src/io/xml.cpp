@@ -112,7 +112,9 @@ struct Reader {
     return json::parse(s);
   }
 
-  json read(pugi::xml_node n) const {
+  // Nesting past 256 levels is refused (the reading recurses; 30,000 overflowed the stack).
+  json read(pugi::xml_node n, int depth = 0) const {
+    if (depth > 256) fail(n, "nested more than 256 levels deep");
     std::string type = n.attribute("type").value();
     for (auto a : n.attributes()) {
       std::string an = a.name();
@@ -133,7 +135,7 @@ struct Reader {
         if (key == "entry" && c.attribute("key")) key = c.attribute("key").value();
         else if (c.attribute("key")) fail(c, "the key attribute belongs on <entry> elements only");
         if (o.contains(key)) fail(c, "key '" + key + "' appears twice");
-        o[key] = read(c);
+        o[key] = read(c, depth + 1);
       }
       return o;
     }
@@ -143,7 +145,7 @@ struct Reader {
       for (auto c : n.children()) {
         if (c.type() != pugi::node_element) continue;
         if (std::string(c.name()) != "item") fail(c, "array elements must be <item>");
-        a.push_back(read(c));
+        a.push_back(read(c, depth + 1));
       }
       return a;
     }

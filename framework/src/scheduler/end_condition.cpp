@@ -54,20 +54,27 @@ EndCondition parse_end_condition(const json& u, const std::string& ptr) {
   } else if (u.contains("any") || u.contains("all")) {
     const bool any = u.contains("any");
     const json& list = u.at(any ? "any" : "all");
-    std::vector<EndCondition> parts;
+    // Nesting is bounded and the parts are shared, not copied into each closure: copies
+    // doubled the memory per level (depth 22 took 2 GB).
+    constexpr int kMaxDepth = 16;
+    if (std::count(ptr.begin(), ptr.end(), '/') > 2 * kMaxDepth + 3)
+      throw InputError(ptr + ": end conditions nested more than " + std::to_string(kMaxDepth) +
+                       " levels deep; flatten the any/all");
+    auto shared = std::make_shared<std::vector<EndCondition>>();
     for (std::size_t k = 0; k < list.size(); ++k)
-      parts.push_back(parse_end_condition(list[k], ptr + (any ? "/any/" : "/all/") + std::to_string(k)));
-    c.done = [parts, any](const SimState& s, double t) {
-      for (auto& p : parts) {
+      shared->push_back(parse_end_condition(list[k], ptr + (any ? "/any/" : "/all/") + std::to_string(k)));
+    const std::vector<EndCondition>& parts = *shared;
+    c.done = [shared, any](const SimState& s, double t) {
+      for (auto& p : *shared) {
         const bool d = p.done(s, t);
         if (any && d) return true;
         if (!any && !d) return false;
       }
       return !any;
     };
-    c.progress = [parts, any](const SimState& s, double t) {
+    c.progress = [shared, any](const SimState& s, double t) {
       double best = any ? -1.0 : 2.0;
-      for (auto& p : parts) {
+      for (auto& p : *shared) {
         const double f = p.progress(s, t);
         best = any ? std::max(best, f) : std::min(best, f);
       }
