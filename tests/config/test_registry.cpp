@@ -1,7 +1,12 @@
 // Plugin loading: the good probe, and each way a plugin library can be wrong.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <vector>
 #include <grainlab/errors.hpp>
 #include <grainlab/registry.hpp>
 
@@ -126,7 +131,7 @@ TEST(Registry, NotALibrary) {
     r.load_library(bogus);
     FAIL();
   } catch (const PluginError& e) {
-    EXPECT_HAS(e.what(), "cannot load plugin library " + bogus);
+    EXPECT_HAS(e.what(), "plugin library " + bogus + " is too short for an ELF header");
   }
 }
 
@@ -142,4 +147,25 @@ TEST(Registry, SearchPathOrder) {
   EXPECT_EQ(dirs[2], GRAINLAB_TEST_PLUGIN_DIR);  // the build tree
   EXPECT_NE(dirs.back().find("lib/grainlab/plugins"), std::string::npos);
   EXPECT_EQ(Registry::categories().size(), 6u);
+}
+
+// A truncated plugin (a copy cut short) used to kill every command with SIGBUS inside the
+// loader; its ELF headers are checked first: a PluginError naming the file, no crash.
+TEST(Registry, TruncatedLibraryIsRefusedBeforeLoading) {
+  const auto dir = std::filesystem::temp_directory_path() / ("grainlab_trunc_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto good = std::filesystem::path(plugin_case("good")) / "libgrainlab_probe.so";
+  const auto size = std::filesystem::file_size(good);
+  {
+    std::ifstream in(good, std::ios::binary);
+    std::vector<char> bytes(size / 2);
+    in.read(bytes.data(), std::streamsize(bytes.size()));
+    std::ofstream(dir / "libgrainlab_probe.so", std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+  }
+  std::string e = plugin_error({dir.string()});
+  EXPECT_HAS(e, (dir / "libgrainlab_probe.so").string() + " is truncated");
+  std::ofstream(dir / "libgrainlab_probe.so", std::ios::binary) << "not a library";
+  e = plugin_error({dir.string()});
+  EXPECT_HAS(e, "is too short for an ELF header");
+  std::filesystem::remove_all(dir);
 }

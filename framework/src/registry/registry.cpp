@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <boost/dll/runtime_symbol_info.hpp>
+#include <elf.h>
+
 #include <boost/dll/shared_library.hpp>
+#include <cstring>
+#include <fstream>
 #include <boost/filesystem.hpp>
 #include <cstdlib>
 #include <mutex>
@@ -48,8 +52,38 @@ bool is_plugin_file(const fs::path& p) {
   return f.size() > 13 && f.rfind("libgrainlab_", 0) == 0 && p.extension() == ".so";
 }
 
+// What dlopen would map must lie inside the file: a truncated library (a copy cut short, a
+// full disk) is mapped past its end and the process dies of SIGBUS in the loader with no
+// message. Checked from the ELF headers before any loading: the program headers' segments
+// and the section header table within the file's size.
+std::string elf_problem(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "cannot be read";
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(0);
+  Elf64_Ehdr h{};
+  if (size < sizeof h || !in.read(reinterpret_cast<char*>(&h), sizeof h)) return "is too short for an ELF header";
+  if (std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0) return "is not an ELF file";
+  if (h.e_ident[EI_CLASS] != ELFCLASS64) return "is not a 64-bit ELF file";
+  if (h.e_shoff + std::uint64_t(h.e_shnum) * h.e_shentsize > size)
+    return "is truncated (its section table ends at byte " + std::to_string(h.e_shoff + std::uint64_t(h.e_shnum) * h.e_shentsize) +
+           " of " + std::to_string(size) + ")";
+  for (int k = 0; k < h.e_phnum; ++k) {
+    Elf64_Phdr ph{};
+    in.seekg(std::streamoff(h.e_phoff + std::uint64_t(k) * h.e_phentsize));
+    if (!in.read(reinterpret_cast<char*>(&ph), sizeof ph)) return "is truncated (in its program headers)";
+    if (ph.p_type == PT_LOAD && ph.p_offset + ph.p_filesz > size)
+      return "is truncated (a segment ends at byte " + std::to_string(ph.p_offset + ph.p_filesz) + " of " +
+             std::to_string(size) + ")";
+  }
+  return "";
+}
+
 LoadedPlugin open_plugin(const std::string& path) {
   fs::path abs = fs::absolute(path);
+  if (auto problem = elf_problem(abs); !problem.empty())
+    throw PluginError("plugin library " + abs.string() + " " + problem + "; rebuild or remove it");
   // Plugins stay mapped until the process exits: a copy of a PluginInfo (its std::function
   // factory) or a component may outlive the registry that loaded it, and unloading code
   // still referenced crashes far from the cause. So the handle is never closed.
