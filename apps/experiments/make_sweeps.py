@@ -27,6 +27,8 @@ import json
 import os
 import sys
 
+from generated_files import write_or_check
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 BASE = "default_undrained_small_piso.json"
 SHEAR = 2  # index of the shear stage (0: generate, 1: consolidate)
@@ -133,29 +135,8 @@ def experiments():
     return out
 
 
-def text(doc):
-    return json.dumps(doc, indent=2) + "\n"
-
-
 def main(argv):
-    check = "--check" in argv
-    stale = []
-    for name, doc in experiments().items():
-        path = os.path.join(HERE, name)
-        new = text(doc)
-        old = open(path).read() if os.path.exists(path) else None
-        if old == new:
-            continue
-        if check:
-            stale.append(name)
-        else:
-            with open(path, "w") as f:
-                f.write(new)
-            print(f"wrote {name}")
-    if stale:
-        print("out of date (run apps/experiments/make_sweeps.py): " + ", ".join(stale))
-        return 1
-    return 0
+    return write_or_check(HERE, experiments(), argv, "make_sweeps.py")
 
 
 if __name__ == "__main__":

@@ -26,6 +26,8 @@ import json
 import os
 import sys
 
+from generated_files import write_or_check
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 E_PAPER = 40e9
 B_VALUES = (0.0, 0.25, 0.5, 0.75, 1.0)
@@ -145,29 +147,8 @@ def with_field_solver(doc, solver, cells):
     return d
 
 
-def text(doc):
-    return json.dumps(doc, indent=2) + "\n"
-
-
 def main(argv):
-    check = "--check" in argv
-    stale = []
-    for name, doc in experiments().items():
-        path = os.path.join(HERE, name)
-        new = text(doc)
-        old = open(path).read() if os.path.exists(path) else None
-        if old == new:
-            continue
-        if check:
-            stale.append(name)
-        else:
-            with open(path, "w") as f:
-                f.write(new)
-            print(f"wrote {name}")
-    if stale:
-        print("out of date (run apps/experiments/make_undrained.py): " + ", ".join(stale))
-        return 1
-    return 0
+    return write_or_check(HERE, experiments(), argv, "make_undrained.py")
 
 
 if __name__ == "__main__":

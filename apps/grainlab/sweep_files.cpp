@@ -1,6 +1,8 @@
 // Reading and writing the sweep output folder: manifest, variant documents, statuses.
 #include "sweep_files.hpp"
 
+#include <grainlab/utc_time.hpp>
+
 #include <unistd.h>
 
 #include <ctime>
@@ -34,14 +36,7 @@ json read_json_or_null(const fs::path& path) {
   }
 }
 
-std::string utc_now() {
-  std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+std::string utc_now() { return utc_time_text(); }
 
 json write_sweep_folder(const fs::path& dir, const Sweep& sw, const std::string& base_file) {
   fs::create_directories(dir);

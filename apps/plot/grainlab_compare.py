@@ -17,7 +17,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from grainlab_plot import InputProblem  # noqa: E402  (also checks numpy/matplotlib/h5py)
+from grainlab_plot import InputProblem, run_guarded  # noqa: E402  (also checks numpy/matplotlib/h5py)
 import compare_inputs as inputs  # noqa: E402
 import compare_metrics as metrics  # noqa: E402
 import compare_report as report_out  # noqa: E402
@@ -96,10 +96,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main())
-    except KeyboardInterrupt:
-        sys.exit(130)
-    except Exception as e:  # a plotting failure: say what, exit 1
-        print(f"grainlab_compare: error while comparing: {type(e).__name__}: {e}", file=sys.stderr)
-        sys.exit(1)
+    run_guarded(main, "grainlab_compare", "comparing")

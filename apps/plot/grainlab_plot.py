@@ -575,11 +575,16 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
+def run_guarded(entry, prog, doing):
+    """Exit with entry()'s code; Ctrl-C exits 130, any other failure says what and exits 1."""
     try:
-        sys.exit(main())
+        sys.exit(entry())
     except KeyboardInterrupt:
         sys.exit(130)
     except Exception as e:  # a plotting failure: say what, exit 1
-        print(f"grainlab_plot: error while plotting: {type(e).__name__}: {e}", file=sys.stderr)
+        print(f"{prog}: error while {doing}: {type(e).__name__}: {e}", file=sys.stderr)
         sys.exit(1)
+
+
+if __name__ == "__main__":
+    run_guarded(main, "grainlab_plot", "plotting")

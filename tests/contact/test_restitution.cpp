@@ -60,19 +60,9 @@ Impact impact(double e, bool limit, long steps = 20000) {
 }
 
 double achieved(double e, bool limit) {
-  ct::Scene sc;
-  const auto sand = sc.material(
-      "sand", {{"E", 1e8}, {"nu", 0.3}, {"restitution", e}, {"mu_s", 0.0}});
-  sc.sphere(1, {0, 0, R + 1e-6}, R, rho, sand, {0, 0, -v});
-  sc.wall("floor", {0, 0, 1}, 0.0, sand);
-  sc.add_model("contact/hertz_mindlin", {{"limit_force", limit}});
-  const double m = ct::sphere_mass(R, rho);
-  const auto h = ct::hertz_impact(m, R, ct::e_star(1e8, 0.3, 1e8, 0.3), v);
-  sc.start(h.t_c / 2000);
-  auto& P = sc.s.particles;
-  const auto c = ct::collide(sc, [&] { return R - P.z[0]; }, [&] { return 0.0; }, 20000);
-  EXPECT_TRUE(c.ended);
-  return P.vz[0] / v;
+  const Impact i = impact(e, limit);
+  EXPECT_TRUE(i.ended);
+  return i.rebound;
 }
 
 TEST(Restitution, AttractionAllowedGivesInputE) {

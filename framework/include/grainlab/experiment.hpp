@@ -19,6 +19,10 @@ std::string to_json_text(const json& doc);
 // Applies "--set /pointer=value": value parsed as JSON when it is valid JSON, else taken as
 // a string. The parent of the pointer must exist. InputError names the pointer.
 void apply_override(json& doc, const std::string& assignment);
+// The document from its file with the overrides applied in order; the overrides' problems
+// are collected (not the first thrown) and returned through `errors`.
+json load_with_overrides(const std::string& path, const std::vector<std::string>& overrides,
+                         std::vector<std::string>& errors);
 
 // The schema: the core layout plus, for each plugin, its parameter declaration.
 json experiment_schema(const Registry& reg);

@@ -164,4 +164,17 @@ void apply_override(json& doc, const std::string& assignment) {
   }
 }
 
+json load_with_overrides(const std::string& path, const std::vector<std::string>& overrides,
+                         std::vector<std::string>& errors) {
+  json doc = load_document(path);
+  for (auto& o : overrides) {
+    try {
+      apply_override(doc, o);
+    } catch (const InputError& e) {
+      errors.insert(errors.end(), e.messages.begin(), e.messages.end());
+    }
+  }
+  return doc;
+}
+
 }  // namespace grainlab

@@ -448,15 +448,8 @@ std::vector<std::string> validate_experiment(json& doc, const Registry& reg) {
 }
 
 json resolve_experiment(const std::string& path, const std::vector<std::string>& overrides, const Registry& reg) {
-  json doc = load_document(path);
   std::vector<std::string> errors;
-  for (auto& o : overrides) {
-    try {
-      apply_override(doc, o);
-    } catch (const InputError& e) {
-      errors.insert(errors.end(), e.messages.begin(), e.messages.end());
-    }
-  }
+  json doc = load_with_overrides(path, overrides, errors);
   if (errors.empty()) errors = validate_experiment(doc, reg);
   if (!errors.empty()) {
     for (auto& e : errors) e = path + ": " + e;

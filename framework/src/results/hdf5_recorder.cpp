@@ -1,6 +1,7 @@
 // results.h5: time series, arrays, attributes, run metadata, durability (flush).
 // Layout and reading recipes: docs/results.md.
 #include "grainlab/hdf5_recorder.hpp"
+#include "grainlab/utc_time.hpp"
 
 #include <set>
 
@@ -54,14 +55,7 @@ h5::Handle file_access() {
   return fapl;
 }
 
-std::string iso_time_utc() {
-  std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+std::string iso_time_utc() { return utc_time_text(); }
 
 std::string host_name() {
   char buf[256] = {0};

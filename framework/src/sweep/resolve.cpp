@@ -71,15 +71,8 @@ std::vector<std::string> merge(const std::vector<std::string>& schema, const std
 }  // namespace
 
 Sweep resolve_sweep(const std::string& path, const std::vector<std::string>& overrides, const Registry& reg) {
-  json doc = load_document(path);
   std::vector<std::string> errors;
-  for (auto& o : overrides) {
-    try {
-      apply_override(doc, o);
-    } catch (const InputError& e) {
-      errors.insert(errors.end(), e.messages.begin(), e.messages.end());
-    }
-  }
+  json doc = load_with_overrides(path, overrides, errors);
   auto fail = [&](std::vector<std::string> msgs) {
     for (auto& e : msgs) e = path + ": " + e;
     throw InputError(msgs);
