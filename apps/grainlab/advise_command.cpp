@@ -35,16 +35,20 @@ struct Scales {
   std::map<std::string, double> v;
   bool has(const std::string& k) const { return v.count(k) && v.at(k) > 0 && std::isfinite(v.at(k)); }
   double operator[](const std::string& k) const { return has(k) ? v.at(k) : 0.0; }
+  // How many times faster the pore pressure evens out (sound or diffusion across the
+  // sample, the slower) than the loading strains the sample by 1 %; 0 when unknown.
+  double equalisation_ratio() const {
+    const double load = (*this)["servo.time_to_1pct_strain"];
+    const double t_eq = std::max((*this)["fluid.acoustic_sample"], (*this)["fluid.pore_pressure_diffusion"]);
+    return has("fluid.acoustic_sample") && load > 0 && t_eq > 0 ? load / t_eq : 0.0;
+  }
 };
 
 // The scene-wide lines no single component owns (the components' own verdicts, e.g. the
 // contact model's on dt and a field fluid's on its coupling, come with the probe).
 std::vector<std::string> advice(const StageProbe& p, const Scales& t) {
   std::vector<std::string> out;
-  const double load = t["servo.time_to_1pct_strain"];
-  const double t_eq = std::max(t["fluid.acoustic_sample"], t["fluid.pore_pressure_diffusion"]);
-  if (t.has("fluid.acoustic_sample") && load > 0 && t_eq > 0) {
-    const double ratio = load / t_eq;
+  if (const double ratio = t.equalisation_ratio(); ratio > 0) {
     out.push_back("fluid: the pore pressure evens out " + num(ratio) + " x faster than the loading strains the sample by "
                   "1 %: " + (ratio > 100 ? std::string("a uniform pressure (fluid/lumped_undrained) is enough for u")
                                          : std::string("a field solver is needed (piso or cvode)")));
@@ -57,13 +61,12 @@ std::vector<std::string> advice(const StageProbe& p, const Scales& t) {
 
 // The cheapest set the rules above support, for the stage that has a fluid and a loading.
 std::string cheapest(const Scales& t) {
-  if (!t.has("fluid.acoustic_sample") || !t.has("servo.time_to_1pct_strain") || !t.has("dem.time_step")) return "";
-  const double load = t["servo.time_to_1pct_strain"], dt = t["dem.time_step"];
-  const double t_eq = std::max(t["fluid.acoustic_sample"], t["fluid.pore_pressure_diffusion"]);
+  const double ratio = t.equalisation_ratio(), dt = t["dem.time_step"];
+  if (!(ratio > 0) || !t.has("dem.time_step")) return "";
   std::ostringstream o;
   o << "dt_fraction 0.2 (of the Rayleigh step); ";
-  if (load / t_eq > 100)
-    o << "fluid/lumped_undrained (u uniform: " << num(load / t_eq)
+  if (ratio > 100)
+    o << "fluid/lumped_undrained (u uniform: " << num(ratio)
       << " x); a field solver adds the grains' drag and pressure gradients: on the small default the field solvers' q "
          "was 4-8 % from the lumped fluid's up to 5 % strain (docs/fluid-models.md)";
   else if (t.has("fluid.acoustic_cell") && kPisoDefault * t["fluid.acoustic_cell"] >= dt)

@@ -58,25 +58,22 @@ std::string line_col(const std::string& text, std::size_t byte) {
 // deeper than that overflowed the stack at 1e5 levels).
 constexpr std::size_t kMaxDepth = 256;
 json parse_checked(const std::string& text, const std::string& path) {
-  std::vector<std::set<std::string>> keys;  // one per open object
-  std::vector<bool> is_object;
+  if (nesting_depth(text) >= kMaxDepth)  // before the parser recurses that deep
+    throw InputError(path + ": invalid JSON: nested more than " + std::to_string(kMaxDepth) + " levels deep");
+  std::vector<std::set<std::string>> keys;  // one per open object or array
   std::string problem;
-  auto cb = [&](int depth, json::parse_event_t ev, json& parsed) {
-    if (!problem.empty()) return true;
+  auto cb = [&](int, json::parse_event_t ev, json& parsed) {
     switch (ev) {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start:
-        if (std::size_t(depth) >= kMaxDepth)
-          problem = "nested more than " + std::to_string(kMaxDepth) + " levels deep";
-        is_object.push_back(ev == json::parse_event_t::object_start);
         keys.emplace_back();
         break;
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:
-        if (!keys.empty()) keys.pop_back(), is_object.pop_back();
+        if (!keys.empty()) keys.pop_back();
         break;
       case json::parse_event_t::key:
-        if (!keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
+        if (problem.empty() && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
           problem = "key '" + parsed.get<std::string>() + "' appears twice in one object";
         break;
       default:
@@ -84,8 +81,6 @@ json parse_checked(const std::string& text, const std::string& path) {
     }
     return true;
   };
-  if (nesting_depth(text) >= kMaxDepth)  // before the parser recurses that deep
-    throw InputError(path + ": invalid JSON: nested more than " + std::to_string(kMaxDepth) + " levels deep");
   json doc = json::parse(text, cb);
   if (!problem.empty()) throw InputError(path + ": invalid JSON: " + problem);
   return doc;

@@ -447,14 +447,13 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       log(o.str());
       if (e.dt > 0 && s.dt > dt_safety * e.dt && !allow_unsafe) {
         std::ostringstream err;
-        const bool probing = opt.probe_only;
         err << (auto_dt ? "/dem/dt_fraction: dt = " : "/dem/dt: ") << s.dt << " s is above "
             << dt_safety << " x the " << e.name << " critical time step (" << e.dt
             << " s) of stage '" << s.stage << "'; use ";
         if (auto_dt) err << "a dt_fraction <= " << dt_safety;
         else err << "dt <= " << dt_safety * e.dt << " s";
         err << ", or set /dem/allow_unsafe_dt to true to run anyway";
-        if (probing) probe.unstable.push_back(err.str());
+        if (opt.probe_only) probe.unstable.push_back(err.str());
         else throw InputError(err.str());
       }
     }
@@ -474,8 +473,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
         probe.not_judged = c->id + ": " + e.what();
       }
     }
+    probe.particles = s.particles.size();
     if (!probe.not_judged.empty()) {
-      probe.particles = s.particles.size();
       if (opt.on_probe) opt.on_probe(probe);
       continue;
     }
@@ -487,7 +486,6 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       } catch (const InputError& e) {
         for (const auto& m : e.messages) probe.unstable.push_back(m);
       }
-      probe.particles = s.particles.size();
       if (opt.on_probe) opt.on_probe(probe);
       for (Instance* c : active) {
         s.metrics.set_writer(c->id);

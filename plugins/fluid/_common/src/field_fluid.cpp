@@ -254,20 +254,23 @@ std::vector<std::string> FieldFluid::assess_coupling(const std::vector<TimeScale
   }
   if (tau > 0) o << "; held drag T / tau_min = " << number(T / tau) << " (limit max_drag_hold " << number(drag_hold_) << ")";
   std::vector<std::string> out{o.str()};
+  // A sealed cell's servo reads the held pore pressure: its own limit, in whole steps.
   const double servo = longest(all, "servo.correction_time");
-  if (sealed_ && servo > 0 && T > servo_hold_ * servo * (1 + 1e-9)) {
+  const bool held = sealed_ && servo > 0;
+  const double servo_every = held ? std::floor(servo_hold_ * servo / dt) : std::numeric_limits<double>::infinity();
+  if (held && T > servo_hold_ * servo * (1 + 1e-9)) {
     std::ostringstream u;
     u << "unstable: " << ptr_ << "/every: coupling interval " << number(T) << " s = " << number(T / servo)
       << " x the servo's correction time " << number(servo) << " s (limit max_servo_hold " << number(servo_hold_)
       << "): the walls would chase a pore pressure held between couplings (the stability map: u wrong from about 4.5); "
-      << "couple every " << number(std::floor(servo_hold_ * servo / dt)) << " steps or fewer";
+      << "couple every " << number(servo_every) << " steps or fewer";
     out.push_back(u.str());
   }
   const double N = std::round(T / dt);
-  if (sealed_ && servo > 0) every_max = std::min(every_max, std::floor(servo_hold_ * servo / dt));
+  every_max = std::min(every_max, servo_every);
   if (std::isfinite(every_max) && every_max >= 4 * N && N >= 1) {
     std::ostringstream w;
-    const bool acoustic = std::isfinite(c_max), held = sealed_ && servo > 0;
+    const bool acoustic = std::isfinite(c_max);
     w << "needlessly costly: coupled every " << number(N) << " steps where its limits ("
       << (acoustic ? "acoustic" : "") << (acoustic && held ? ", " : "") << (held ? "the servo's" : "") << ") allow "
       << number(every_max) << " ("
