@@ -101,6 +101,13 @@ const Case kCases[] = {
     {"on_max_steps", [](json& d) { d["stages"][1]["on_max_steps"] = "maybe"; }, "/stages/1/on_max_steps", "must be one of [\"fail\",\"continue\"] (got \"maybe\")"},
     {"stage material unknown", [](json& d) { d["stages"][0]["materials"]["clay"] = {{"mu_s", 0.1}}; }, "/stages/0/materials/clay", "no material named 'clay'"},
     {"stage material property", [](json& d) { d["stages"][0]["materials"]["sand"]["mu_x"] = 0.1; }, "/stages/0/materials/sand/mu_x", "material 'sand' has no property 'mu_x'"},
+    {"pair unknown material", [](json& d) { d["material_pairs"] = json::parse(R"([{"materials": ["sand", "clay"], "restitution": 0.3}])"); }, "/material_pairs/0/materials/1", "no material named 'clay'"},
+    {"pair given twice", [](json& d) { d["material_pairs"] = json::parse(R"([{"materials": ["sand", "wall"], "mu_s": 0.1}, {"materials": ["wall", "sand"], "restitution": 0.5}])"); }, "/material_pairs/1/materials", "the pair sand, wall is already set by /material_pairs/0"},
+    {"pair restitution range", [](json& d) { d["material_pairs"] = json::parse(R"([{"materials": ["sand", "wall"], "restitution": 1.5}])"); }, "/material_pairs/0/restitution", "1.5"},
+    {"pair own property", [](json& d) { d["material_pairs"] = json::parse(R"([{"materials": ["sand", "wall"], "E": 1e9}])"); }, "/material_pairs/0/E", "is a material's own property"},
+    {"pair of one", [](json& d) { d["material_pairs"] = json::parse(R"([{"materials": ["sand"], "mu_s": 0.2}])"); }, "/material_pairs/0/materials", "2"},
+    {"rigid with elastic constants", [](json& d) { d["materials"]["wall"]["rigid"] = true; }, "/materials/wall/E", "a rigid material is infinitely stiff and has no E", 2},
+    {"rigid not a boolean", [](json& d) { d["materials"]["wall"]["rigid"] = 1; }, "/materials/wall/rigid", "expected true or false"},
     {"outputs type", [](json& d) { d["outputs"]["checkpoint"] = 1; }, "/outputs/checkpoint", "expected true or false (got number 1)"},
 };
 }  // namespace

@@ -20,13 +20,15 @@ struct Rebound {
 
 // e_in = 1 (no damping) or damped with limit_force on: F_n >= 0 throughout, so
 // |F_t| = mu F_n while sliding integrates to J_t = mu J_n.
-Rebound oblique(double vt, double e_in, const char* cap = "elastic") {
+Rebound oblique(double vt, double e_in, const char* cap = "elastic", const char* calibration = "unclipped",
+               bool limit = true) {
   ct::Scene sc;
   const auto sand = sc.material(
       "sand", {{"E", 1e8}, {"nu", 0.3}, {"restitution", e_in}, {"mu_s", mu}});
   sc.sphere(1, {0, 0, R + 1e-6}, R, rho, sand, {vt, 0, -vn});
   sc.wall("floor", {0, 0, 1}, 0.0, sand);
-  sc.add_model("contact/hertz_mindlin", {{"limit_force", true}, {"coulomb_cap", cap}});
+  sc.add_model("contact/hertz_mindlin",
+               {{"limit_force", limit}, {"coulomb_cap", cap}, {"damping_calibration", calibration}});
   const double m = ct::sphere_mass(R, rho);
   const auto h = ct::hertz_impact(m, R, ct::e_star(1e8, 0.3, 1e8, 0.3), vn);
   sc.start(h.t_c / 2000);
@@ -82,6 +84,48 @@ TEST(Oblique, SmallAnglesStickAndStayBelowCoulomb) {
   EXPECT_LT(r.jt_over_jn, 0.9 * mu);
   EXPECT_GT(r.jt_over_jn, 0);
   EXPECT_LT(std::fabs(r.vt_contact_after), 0.5 * vt);
+}
+
+// What no LIGGGHTS setting gives: the input restitution AND the Coulomb limit. With the
+// force clipped, the cap on the total force and the clipped calibration, a sliding impact
+// rebounds at e (5e-4: the Verlet error at 2000 steps per contact) with J_t = mu J_n (2e-3,
+// as above). With the usual calibration the same settings rebound at 0.550.
+TEST(Oblique, ClippedCalibrationGivesTheInputEAndTheCoulombImpulse) {
+  const double e_in = 0.5, vt = 2 * 3.5 * mu * (1 + e_in) * vn;
+  const auto r = oblique(vt, e_in, "total", "clipped");
+  std::printf("sliding, e_in 0.50, cap total, clipped calibration: e %.5f, J_t/J_n %.5f (mu %.2f)\n", r.e,
+              r.jt_over_jn, mu);
+  EXPECT_NEAR(r.e, e_in, 5e-4);
+  EXPECT_NEAR(r.jt_over_jn / mu, 1.0, 2e-3);
+  const auto usual = oblique(vt, e_in, "total");
+  EXPECT_GT(usual.e, 0.54);
+}
+
+// The four settings of docs/contact-models.md's table, at e = 0.5 and twice the sliding
+// threshold: only the last gives both the input e and J_t = mu J_n. The figures the docs
+// quote are printed here; the assertions pin what each setting is documented to do.
+TEST(Oblique, WhichSettingsGiveTheInputEAndTheCoulombImpulse) {
+  const double e_in = 0.5, vt = 2 * 3.5 * mu * (1 + e_in) * vn;
+  struct Row {
+    const char* name;
+    bool limit;
+    const char* cap;
+    const char* calibration;
+  };
+  const Row rows[] = {{"LIGGGHTS defaults", false, "elastic", "unclipped"},
+                      {"limit_force", true, "elastic", "unclipped"},
+                      {"limit_force + cap total", true, "total", "unclipped"},
+                      {"limit_force + cap total + clipped", true, "total", "clipped"}};
+  for (const Row& w : rows) {
+    const auto r = oblique(vt, e_in, w.cap, w.calibration, w.limit);
+    std::printf("%-36s e %.4f (input 0.5), J_t / (mu J_n) %.4f\n", w.name, r.e, r.jt_over_jn / mu);
+    const bool coulomb = std::string(w.cap) == "total";
+    if (coulomb) EXPECT_NEAR(r.jt_over_jn / mu, 1.0, 2e-3) << w.name;
+    else EXPECT_GT(r.jt_over_jn / mu, 1.02) << w.name;
+    const bool exact_e = !w.limit || std::string(w.calibration) == "clipped";
+    if (exact_e) EXPECT_NEAR(r.e, e_in, 2e-3) << w.name;
+    else EXPECT_GT(r.e, 0.54) << w.name;
+  }
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <cstdio>
 
 #include "contact_fixture.hpp"
+#include "grainlab/contact/clipped_damping.hpp"
+#include "grainlab/contact/pair_materials.hpp"
 
 namespace {
 
@@ -44,13 +46,13 @@ struct Impact {
   bool ended;      // the overlap closed (the sphere left the wall)
 };
 
-Impact impact(double e, bool limit, long steps = 20000) {
+Impact impact(double e, bool limit, long steps = 20000, const char* calibration = "unclipped") {
   ct::Scene sc;
   const auto sand = sc.material(
       "sand", {{"E", 1e8}, {"nu", 0.3}, {"restitution", e}, {"mu_s", 0.0}});
   sc.sphere(1, {0, 0, R + 1e-6}, R, rho, sand, {0, 0, -v});
   sc.wall("floor", {0, 0, 1}, 0.0, sand);
-  sc.add_model("contact/hertz_mindlin", {{"limit_force", limit}});
+  sc.add_model("contact/hertz_mindlin", {{"limit_force", limit}, {"damping_calibration", calibration}});
   const double m = ct::sphere_mass(R, rho);
   const auto h = ct::hertz_impact(m, R, ct::e_star(1e8, 0.3, 1e8, 0.3), v);
   sc.start(h.t_c / 2000);
@@ -102,6 +104,72 @@ TEST(Restitution, ZeroIsThePerfectlyPlasticLimit) {
   const Impact tiny = impact(1e-6, false);
   std::printf("e = 1e-6: contact ended %d, rebound %.3g\n", tiny.ended, tiny.rebound);
   EXPECT_LT(std::abs(tiny.rebound), 2e-3);
+}
+
+// The clipped calibration (damping_calibration: "clipped", clipped_damping.hpp): with the
+// force clipped at 0, the damping is solved so that the impact rebounds at exactly e.
+// 5e-4: the velocity-Verlet error at 2000 steps per contact, as above (measured <= 1.4e-4).
+TEST(Restitution, ClippedCalibrationReboundsAtTheInputE) {
+  for (double e : {0.1, 0.3, 0.5, 0.87, 0.95}) {
+    const Impact i = impact(e, true, 20000, "clipped");
+    std::printf("limit_force on, clipped calibration: e = %.2f achieved %.5f\n", e, i.rebound);
+    EXPECT_TRUE(i.ended);
+    EXPECT_NEAR(i.rebound, e, 5e-4) << "e = " << e;
+  }
+}
+
+// The calibration's Hertz solver against an independent closed form: Schwager and
+// Poeschel's rebound of the clipped linear dashpot, e = exp(-zeta w0 t_c). The clipped
+// Hertz rebound with damping beta equals the clipped linear one with zeta = -beta (as the
+// unclipped ones both equal the input e): measured to 2e-7 over e = 0.01-0.999, the RK4's
+// own error at h = 1e-4 (halving h moves it by 1.4e-7). 1e-6 leaves room for that.
+TEST(Restitution, ClippedHertzReboundIsTheLinearClosedForm) {
+  using namespace grainlab::contact;
+  for (double e : {0.01, 0.1, 0.3, 0.5, 0.87, 0.95, 0.999}) {
+    const double beta = restitution_beta(e);
+    const double hertz = hertz_clipped_restitution(beta), closed = linear_clipped_restitution(-beta);
+    std::printf("e %.3f: clipped Hertz %.8f, linear closed form %.8f\n", e, hertz, closed);
+    EXPECT_NEAR(hertz, closed, 1e-6);
+    EXPECT_NEAR(hertz_clipped_restitution(beta, 5e-5), hertz, 1e-6);  // converged in h
+    EXPECT_NEAR(hertz_clipped_restitution(hertz_clipped_beta(e, "test")), e, 1e-9);
+  }
+  // the closed form's branches meet: zeta = 1 is e^-2, continuous from both sides
+  EXPECT_NEAR(linear_clipped_restitution(1 - 1e-9), std::exp(-2.0), 1e-7);
+  EXPECT_NEAR(linear_clipped_restitution(1 + 1e-9), std::exp(-2.0), 1e-7);
+  EXPECT_THROW(hertz_clipped_beta(0.0, "test"), grainlab::InputError);  // e = 0 unreachable
+}
+
+// contact/linear_spring_dashpot on a wall, force clipped: the DEM rebound follows the closed
+// form with the usual damping, and equals e with the clipped calibration. 1e-3: velocity
+// Verlet with a dashpot at 2000 steps per contact (first order in dt: 3e-3 at 200 steps).
+TEST(Restitution, LinearClippedImpactFollowsTheClosedForm) {
+  using namespace grainlab::contact;
+  const double kn = 1e4, m = ct::sphere_mass(R, rho), tc = M_PI * std::sqrt(m / kn);
+  for (const char* calibration : {"unclipped", "clipped"})
+    for (double e : {0.1, 0.3, 0.5, 0.9}) {
+      ct::Scene sc;
+      const auto sand = sc.material("sand", {{"restitution", e}, {"mu_s", 0.0}});
+      sc.sphere(1, {0, 0, R + 1e-6}, R, rho, sand, {0, 0, -v});
+      sc.wall("floor", {0, 0, 1}, 0.0, sand);
+      sc.add_model("contact/linear_spring_dashpot",
+                   {{"kn", kn}, {"limit_force", true}, {"damping_calibration", calibration}});
+      sc.start(tc / 2000);
+      auto& P = sc.s.particles;
+      const auto c = ct::collide(sc, [&] { return R - P.z[0]; }, [&] { return 0.0; }, 20000);
+      EXPECT_TRUE(c.ended);
+      const double expect = std::string(calibration) == "clipped" ? e : linear_clipped_restitution(-restitution_beta(e));
+      std::printf("linear, clipped force, %s: e = %.2f achieved %.5f, expected %.5f\n", calibration, e,
+                  P.vz[0] / v, expect);
+      EXPECT_NEAR(P.vz[0] / v, expect, 1e-3) << calibration << " e = " << e;
+    }
+}
+
+TEST(Restitution, ClippedCalibrationNeedsTheClippedForce) {
+  ct::Scene sc;
+  sc.material("sand", {{"E", 1e8}, {"nu", 0.3}, {"restitution", 0.5}, {"mu_s", 0.0}});
+  EXPECT_THROW(sc.add_model("contact/hertz_mindlin", {{"damping_calibration", "clipped"}}), grainlab::InputError);
+  EXPECT_THROW(sc.add_model("contact/linear_spring_dashpot", {{"kn", 1e4}, {"damping_calibration", "clipped"}}),
+               grainlab::InputError);
 }
 
 }  // namespace

@@ -215,3 +215,18 @@ TEST(InputErrors, EndConditionsNestedTooDeepAreRefused) {
   d["stages"][0]["until"] = u;
   EXPECT_EQ(run_error(d), "");  // 12 levels: fine, and cheap
 }
+
+// A rigid wall material (no E, nu) and a pair value run; grains made of a rigid material
+// are refused by validate (the generator's material) and by run (whatever made them).
+TEST(InputErrors, RigidMaterialsAreForWallsOnly) {
+  json d = doc_with({{"count", 20}, {"psd", "uniform_1mm"}});
+  d["materials"]["steel"] = {{"rigid", true}, {"restitution", 0.5}, {"mu_s", 0.0}};
+  d["walls"]["cuboid"]["material"] = "steel";
+  d["material_pairs"] = json::parse(R"([{"materials": ["steel", "sand"], "mu_s": 0.2}])");
+  EXPECT_EQ(run_error(d), "");
+  d["components"][0]["params"]["material"] = "steel";
+  const auto msg = run_error(d);
+  EXPECT_NE(msg.find("/components/0/params/material: material 'steel' is rigid: a rigid material is for walls only"),
+            std::string::npos)
+      << msg;
+}

@@ -15,12 +15,25 @@
 
 namespace grainlab {
 
+// Coefficients given for one pair of materials (/material_pairs/k): they replace the pair
+// value a contact model would otherwise form from both materials (the geometric mean).
+struct MaterialPair {
+  std::size_t a = 0, b = 0;  // material indices (unordered: (a, b) is (b, a))
+  json props;                // coefficient -> value (restitution, mu_s, mu_r, ...)
+  std::string pointer;       // "/material_pairs/<k>", for messages
+};
+
 // Named materials with their properties (E, nu, density, restitution, mu_s, ...), as given
-// in the graph; contact plugins read the keys they declare.
+// in the graph; contact plugins read the keys they declare. A material with "rigid": true
+// is infinitely stiff (walls only: it adds nothing to the pair's 1/E* and 1/G*).
 struct Materials {
   std::vector<std::string> names;
   std::vector<json> props;
+  std::vector<MaterialPair> pairs;
   std::size_t size() const { return names.size(); }
+  bool rigid(std::size_t m) const;
+  // The /material_pairs entry of materials a and b (either order) that sets `key`, or null.
+  const MaterialPair* pair_setting(std::size_t a, std::size_t b, const std::string& key) const;
   int index(const std::string& name) const;  // -1 if absent
   // Property `key` of material m; throws InputError naming /materials/<name>/<key>.
   double get(std::size_t m, const std::string& key) const;

@@ -21,6 +21,18 @@ double Materials::get(std::size_t m, const std::string& key) const {
   return p.at(key).get<double>();
 }
 
+bool Materials::rigid(std::size_t m) const {
+  if (m >= names.size()) return false;
+  const json& p = props[m];
+  return p.contains("rigid") && p.at("rigid").is_boolean() && p.at("rigid").get<bool>();
+}
+
+const MaterialPair* Materials::pair_setting(std::size_t a, std::size_t b, const std::string& key) const {
+  for (const MaterialPair& p : pairs)
+    if (((p.a == a && p.b == b) || (p.a == b && p.b == a)) && p.props.contains(key)) return &p;
+  return nullptr;
+}
+
 double Materials::get_or(std::size_t m, const std::string& key, double fallback) const {
   if (m >= names.size()) return fallback;
   const json& p = props[m];

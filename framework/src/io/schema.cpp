@@ -124,9 +124,23 @@ json material_properties() {
       {"mu_s", range("sliding friction coefficient", {{"minimum", 0}})},
       {"mu_r", range("rolling friction coefficient", {{"minimum", 0}})},
       {"eta_r", range("rolling damping ratio", {{"minimum", 0}})},
-      {"beta_r", range("rolling stiffness coefficient", {{"minimum", 0}})}};
+      {"beta_r", range("rolling stiffness coefficient", {{"minimum", 0}})},
+      {"rigid", {{"type", "boolean"},
+                 {"description", "infinitely stiff (walls only; no E, nu): the pair's E*, G* are the grain's alone"}}}};
   return {{"type", "object"}, {"properties", props}, {"additionalProperties", {{"type", "number"}}},
           {"description", "property -> value (E, nu, density, restitution, mu_s, ...)"}};
+}
+
+// /material_pairs: coefficients of one pair of materials, replacing the geometric mean of
+// the two materials' values the contact models would otherwise use.
+json material_pairs_schema() {
+  json pair = material_properties();
+  for (const char* own : {"E", "nu", "density", "rigid"}) pair["properties"].erase(own);
+  pair["properties"]["materials"] = {{"type", "array"}, {"items", {{"type", "string"}}}, {"minItems", 2},
+                                     {"maxItems", 2}, {"description", "the two materials (either order; may be equal)"}};
+  pair["required"] = {"materials"};
+  pair["description"] = "pair coefficients (restitution, mu_s, mu_r, eta_r, beta_r, ...) for two materials";
+  return {{"type", "array"}, {"items", pair}};
 }
 
 json stage_schema() {
@@ -188,6 +202,7 @@ json experiment_schema(const Registry& reg) {
   json top = obj({{"experiment", {{"type", "string"}, {"minLength", 1}, {"description", "name of the run"}}},
                   {"description", str("free text")},
                   {"materials", {{"type", "object"}, {"additionalProperties", material}, {"minProperties", 1}}},
+                  {"material_pairs", material_pairs_schema()},
                   {"walls", walls_schema()},
                   {"gravity", with_default(vec3("m/s^2"), json::array({0, 0, 0}))},
                   {"dem", dem_schema()},

@@ -124,7 +124,13 @@ struct Checker {
           for (auto& d : lp.info.params)
             if (d.type == ParamType::String && (d.name == "material" || d.name.ends_with("_material")) &&
                 c["params"].is_object() && c["params"].contains(d.name))
+            {
               material_ref(c["params"][d.name], p + "/params/" + esc(d.name));
+              if (lp.info.category == "generator" && rigid_material(c["params"][d.name]))
+                add(p + "/params/" + esc(d.name), "material '" + c["params"][d.name].get<std::string>() +
+                                                      "' is rigid: a rigid material is for walls only; give the grains "
+                                                      "a material with E and nu");
+            }
         } catch (const PluginError& e) {
           add(p + "/plugin", e.what());
         }
@@ -203,6 +209,51 @@ struct Checker {
                                                 "' to override; set it under /materials/" + esc(it.key()) + " first");
         }
       }
+    }
+  }
+
+  bool rigid_material(const json& name) const {
+    if (!name.is_string() || !doc.contains("materials") || !doc["materials"].is_object()) return false;
+    const std::string n = name.get<std::string>();
+    if (!doc["materials"].contains(n)) return false;
+    const json& m = doc["materials"][n];
+    return m.is_object() && m.contains("rigid") && m["rigid"] == true;
+  }
+
+  // A rigid material carries no elastic constants (they would be ignored: say so).
+  void rigid_materials() {
+    if (!doc.contains("materials") || !doc["materials"].is_object()) return;
+    for (auto it = doc["materials"].begin(); it != doc["materials"].end(); ++it)
+      if (it.value().is_object() && it.value().contains("rigid") && it.value()["rigid"] == true)
+        for (const char* k : {"E", "nu"})
+          if (it.value().contains(k))
+            add("/materials/" + esc(it.key()) + "/" + k, std::string("a rigid material is infinitely stiff and has no ") +
+                                                            k + "; remove it, or remove rigid");
+  }
+
+  // /material_pairs: two known materials, each pair once.
+  void material_pairs() {
+    if (!doc.contains("material_pairs") || !doc["material_pairs"].is_array()) return;
+    const json& list = doc["material_pairs"];
+    std::map<std::pair<std::string, std::string>, std::size_t> seen;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string p = "/material_pairs/" + std::to_string(k);
+      if (!list[k].is_object() || !list[k].contains("materials") || !list[k]["materials"].is_array() ||
+          list[k]["materials"].size() != 2)
+        continue;  // the schema reports the shape
+      for (const char* own : {"E", "nu", "density", "rigid"})
+        if (list[k].contains(own))
+          add(p + "/" + own, std::string("is a material's own property, not a pair's; set it under /materials/<name>/") + own);
+      const json& ms = list[k]["materials"];
+      material_ref(ms[0], p + "/materials/0");
+      material_ref(ms[1], p + "/materials/1");
+      if (!ms[0].is_string() || !ms[1].is_string()) continue;
+      std::string a = ms[0], b = ms[1];
+      if (b < a) std::swap(a, b);
+      auto [it, fresh] = seen.emplace(std::make_pair(a, b), k);
+      if (!fresh)
+        add(p + "/materials", "the pair " + a + ", " + b + " is already set by /material_pairs/" +
+                                  std::to_string(it->second) + "; give each pair once");
     }
   }
 
@@ -424,6 +475,8 @@ std::vector<std::string> validate_experiment(json& doc, const Registry& reg) {
   ck.components();
   ck.stages();
   ck.walls();
+  ck.rigid_materials();
+  ck.material_pairs();
   // Declaration messages (validate_and_fill) are already "<pointer>: message".
   for (auto& m : ck.plugin_errors) {
     auto colon = m.find(": ");

@@ -33,6 +33,44 @@ void apply_materials(const json& doc, const json* overrides, SimState& s) {
     for (const auto& [name, _] : overrides->items())
       if (s.materials.index(name) < 0)
         throw InputError("/stages: material override for unknown material '" + name + "'");
+  apply_material_pairs(doc, s);
+}
+
+// /material_pairs: coefficients for named pairs of materials, one entry per pair.
+void apply_material_pairs(const json& doc, SimState& s) {
+  s.materials.pairs.clear();
+  if (!doc.contains("material_pairs")) return;
+  const json& list = doc.at("material_pairs");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string ptr = "/material_pairs/" + std::to_string(k);
+    const json& e = list.at(k);
+    MaterialPair p;
+    p.pointer = ptr;
+    p.a = material_index(s, e.at("materials").at(0), ptr + "/materials/0");
+    p.b = material_index(s, e.at("materials").at(1), ptr + "/materials/1");
+    for (const auto& [key, v] : e.items())
+      if (key != "materials") p.props[key] = v;
+    for (const MaterialPair& q : s.materials.pairs)
+      if ((q.a == p.a && q.b == p.b) || (q.a == p.b && q.b == p.a))
+        throw InputError(ptr + "/materials: the pair " + s.materials.names[p.a] + ", " + s.materials.names[p.b] +
+                         " is already set by " + q.pointer + "; give each pair once");
+    s.materials.pairs.push_back(std::move(p));
+  }
+}
+
+// A rigid material has no E: two rigid bodies would have no contact stiffness, and a rigid
+// grain no shear-wave time step. Walls only.
+void refuse_rigid_grains(const SimState& s) {
+  const Particles& P = s.particles;
+  std::vector<char> seen(s.materials.size(), 0);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const std::size_t m = P.material[i];
+    if (m >= seen.size() || seen[m]) continue;
+    seen[m] = 1;
+    if (s.materials.rigid(m))
+      throw InputError("/materials/" + s.materials.names[m] + "/rigid: particle id " + std::to_string(P.id[i]) +
+                       " is made of it; a rigid material is for walls only: give the grains' material E and nu");
+  }
 }
 
 void build_scene(const json& doc, SimState& s) {

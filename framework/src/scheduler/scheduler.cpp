@@ -413,6 +413,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
                              std::to_string(id) + " appears twice; a generator must not run again on grains "
                              "that exist (remove it from the later stage) and ids must be unique");
       }
+    detail::refuse_rigid_grains(s);
     for (ContactModel* m : contacts) m->materials_changed(s.materials, s.walls);
     engine.set_contact_models(contacts);
     if (!history_loaded && !resume_ckpt.is_null()) {

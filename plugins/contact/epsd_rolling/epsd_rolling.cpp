@@ -30,23 +30,17 @@ std::vector<HistoryDecl> EpsdRolling::history() const {
 void EpsdRolling::materials_changed(const Materials& m, const Walls&) {
   const std::size_t n = m.size();
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> mu(n), eta(n), beta(n, 0);
-  for (std::size_t a = 0; a < n; ++a) {
-    mu[a] = read_bounded(m, a, "mu_r", 0.0, inf);
-    eta[a] = read_bounded(m, a, "eta_r", 0.0, inf);
-    if (stiffness == RollingStiffness::Epsd3) beta[a] = read_bounded(m, a, "beta_r", 0.0, inf);
-  }
   n_mat_ = n;
   pairs_.assign(n * n, {});
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) {
       EpsdPair& p = pairs_[a * n + b];
-      p.mu_r = geometric_mean(mu[a], mu[b]);
-      p.eta_r = geometric_mean(eta[a], eta[b]);
+      p.mu_r = pair_coefficient(m, a, b, "mu_r", 0.0, inf);
+      p.eta_r = pair_coefficient(m, a, b, "eta_r", 0.0, inf);
       switch (stiffness) {
         case RollingStiffness::Epsd: p.cr = 2.25 * p.mu_r * p.mu_r; break;
         case RollingStiffness::Epsd3:
-          p.cr = geometric_mean(beta[a], beta[b]) * p.mu_r * p.mu_r;
+          p.cr = pair_coefficient(m, a, b, "beta_r", 0.0, inf) * p.mu_r * p.mu_r;
           break;
         case RollingStiffness::Coefficient: p.cr = c_r; break;
       }

@@ -11,7 +11,7 @@ static grainlab::PluginInfo info() {
       "Elastic-plastic spring-dashpot rolling resistance (Ai et al. 2011 type C, f = 0; "
       "the paper's Eqs. 8-15), as LIGGGHTS `rolling_friction epsd` (stiffness \"epsd\") or "
       "`epsd3` (\"epsd3\"). Must come after a normal model (reads its kn and fn). Reads "
-      "materials mu_r, eta_r (and beta_r for epsd3); pair values are geometric means.",
+      "materials mu_r, eta_r (and beta_r for epsd3); pair values: /material_pairs or geometric means.",
       {P("stiffness", ParamType::String, "",
          "rolling stiffness k_r: epsd = 2.25 mu_r^2 k_n R*^2 (LIGGGHTS epsd, the bench), "
          "epsd3 = beta_r mu_r^2 k_n R*^2 (LIGGGHTS epsd3, beta_r from the materials), "

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "grainlab/errors.hpp"
+#include "grainlab/contact/clipped_damping.hpp"
 #include "grainlab/contact/pair_materials.hpp"
 
 namespace grainlab::contact {
@@ -21,6 +22,21 @@ void HertzMindlin::setup(Setup& s) {
   rescale_history = s.params.str("history_rotation") == "project_rescale";
   impact_speed_floor = s.params.num("impact_speed_floor");
   coulomb_on_total = s.params.str("coulomb_cap") == "total";
+  clipped_calibration = s.params.str("damping_calibration") == "clipped";
+  if (clipped_calibration && !limit_force)
+    throw InputError(s.params.pointer() +
+                     "/damping_calibration: \"clipped\" solves the damping for a normal force clipped at 0; "
+                     "set limit_force: true as well (or use \"unclipped\")");
+}
+
+// beta for a pair's restitution: LIGGGHTS' formula (exact while the force may turn
+// attractive) or, with the clipped calibration, the damping whose clipped impact rebounds
+// at e (clipped_damping.hpp; solved once per value of e, kept).
+double HertzMindlin::damping_beta(double e, const std::string& where) {
+  if (!clipped_calibration) return restitution_beta(e);
+  auto it = clipped_beta_.find(e);
+  if (it == clipped_beta_.end()) it = clipped_beta_.emplace(e, hertz_clipped_beta(e, where)).first;
+  return it->second;
 }
 
 std::vector<HistoryDecl> HertzMindlin::history() const {
@@ -30,12 +46,7 @@ std::vector<HistoryDecl> HertzMindlin::history() const {
 void HertzMindlin::materials_changed(const Materials& m, const Walls&) {
   const std::size_t n = m.size();
   std::vector<Elastic> el(n);
-  std::vector<double> e(n), mu(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    el[a] = read_elastic(m, a);
-    e[a] = read_restitution(m, a);
-    mu[a] = read_bounded(m, a, "mu_s", 0.0, std::numeric_limits<double>::infinity());
-  }
+  for (std::size_t a = 0; a < n; ++a) el[a] = read_elastic(m, a);
   const double c = -2.0 * std::sqrt(5.0 / 6.0);
   n_mat_ = n;
   pairs_.assign(n * n, {});
@@ -47,13 +58,14 @@ void HertzMindlin::materials_changed(const Materials& m, const Walls&) {
     nu_[a] = el[a].nu;
     for (std::size_t b = 0; b < n; ++b) {
       const double Es = e_star(el[a], el[b]), Gs = g_star(el[a], el[b]);
-      const double beta = restitution_beta(geometric_mean(e[a], e[b]));
+      const double beta = damping_beta(pair_restitution(m, a, b),
+                                       "materials " + m.names[a] + " and " + m.names[b]);
       HertzPair& p = pairs_[a * n + b];
       p.kn_coef = 4.0 / 3.0 * Es;
       p.kt_coef = 8.0 * Gs;
       p.gn_coef = c * beta * std::sqrt(2.0 * Es);
       p.gt_coef = tangential_damping ? c * beta * std::sqrt(8.0 * Gs) : 0.0;
-      p.mu_s = geometric_mean(mu[a], mu[b]);
+      p.mu_s = pair_friction(m, a, b);
       estar_[a * n + b] = Es;
     }
   }

@@ -3,6 +3,8 @@
 // = tangential displacement), restitution damping, Coulomb cap -- the paper's Eqs. 3-7, as
 // LIGGGHTS `model hertz tangential history` (3.8: normal_model_hertz.h,
 // tangential_model_history.h).
+#include <map>
+#include <string>
 #include <vector>
 
 #include "grainlab/component.hpp"
@@ -34,6 +36,7 @@ class HertzMindlin : public ContactModel {
   bool rescale_history = false;    // keep |d_t| when rotating it (LIGGGHTS 3.8 does not)
   bool coulomb_on_total = false;   // cap elastic + damping (LIGGGHTS caps the elastic part)
   double impact_speed_floor = 1.0; // m/s, lowest impact speed the Hertz estimate assumes
+  bool clipped_calibration = false;  // damping solved for the clipped force (needs limit_force)
 
   const std::vector<HertzPair>& table() const { return pairs_; }
 
@@ -42,6 +45,9 @@ class HertzMindlin : public ContactModel {
   std::vector<HertzPair> pairs_;   // [mat_i * n_mat + mat_j]
   std::vector<double> E_, nu_;     // per material, for the time-step estimates
   std::vector<double> estar_;      // per pair
+  std::map<double, double> clipped_beta_;  // e -> beta of the clipped calibration, solved once
+
+  double damping_beta(double e, const std::string& where);
 };
 
 }  // namespace grainlab::contact

@@ -10,7 +10,8 @@ static grainlab::PluginInfo info() {
       "contact/hertz_mindlin", "1.0",
       "Hertz normal and Mindlin tangential springs with restitution damping and a Coulomb "
       "cap (the paper's Eqs. 3-7), as LIGGGHTS `model hertz tangential history`. Reads "
-      "materials E, nu, restitution, mu_s (pair values: E*, G*, geometric means). Writes "
+      "materials E, nu (or rigid), restitution, mu_s (pair values: E*, G*, /material_pairs or "
+      "geometric means). Writes "
       "fn, ft and the secant stiffness kn (for a rolling model after it).",
       {P("limit_force", ParamType::Bool, "",
          "clip the normal force at 0 (LIGGGHTS limitForce on); false = LIGGGHTS default, "
@@ -32,6 +33,14 @@ static grainlab::PluginInfo info() {
          "always)")
            .def("elastic")
            .choices({"elastic", "total"}),
+       P("damping_calibration", ParamType::String, "",
+         "how the damping follows from the restitution e: unclipped (LIGGGHTS: beta = ln e / "
+         "sqrt(ln^2 e + pi^2), exact while the force may turn attractive; with limit_force "
+         "the rebound is higher, 0.550 for e = 0.5) or clipped (beta solved so that an impact "
+         "with the force clipped at 0 rebounds at exactly e; needs limit_force: true; with "
+         "coulomb_cap: total both e and |F_t| <= mu_s F_n hold)")
+           .def("unclipped")
+           .choices({"unclipped", "clipped"}),
        P("impact_speed_floor", ParamType::Number, "m/s",
          "lowest impact speed assumed by the Hertz time-step estimate")
            .def(1.0)

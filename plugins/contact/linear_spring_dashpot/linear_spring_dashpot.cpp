@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "grainlab/contact/clipped_damping.hpp"
 #include "grainlab/contact/pair_materials.hpp"
 #include "grainlab/errors.hpp"
 
@@ -18,6 +19,11 @@ void LinearSpringDashpot::setup(Setup& s) {
   limit_force = s.params.flag("limit_force");
   tangential_damping = s.params.flag("tangential_damping");
   if (!(kn > 0)) throw InputError(s.params.pointer() + "/kn: must be > 0 N/m");
+  clipped_calibration = s.params.str("damping_calibration") == "clipped";
+  if (clipped_calibration && !limit_force)
+    throw InputError(s.params.pointer() +
+                     "/damping_calibration: \"clipped\" solves the damping for a normal force clipped at 0; "
+                     "set limit_force: true as well (or use \"unclipped\")");
 }
 
 std::vector<HistoryDecl> LinearSpringDashpot::history() const {
@@ -26,21 +32,21 @@ std::vector<HistoryDecl> LinearSpringDashpot::history() const {
 
 void LinearSpringDashpot::materials_changed(const Materials& m, const Walls&) {
   const std::size_t n = m.size();
-  std::vector<double> e(n), mu(n);
-  for (std::size_t a = 0; a < n; ++a) {
-    e[a] = read_restitution(m, a);
-    mu[a] = read_bounded(m, a, "mu_s", 0.0, std::numeric_limits<double>::infinity());
-  }
   n_mat_ = n;
   pairs_.assign(n * n, {});
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = 0; b < n; ++b) {
-      // damped linear oscillator: e = exp(-pi zeta / sqrt(1 - zeta^2)), zeta = -beta
-      const double beta = restitution_beta(geometric_mean(e[a], e[b]));
+      // damping ratio zeta = -beta. Unclipped: e = exp(-pi zeta / sqrt(1 - zeta^2)) of the
+      // damped linear oscillator; clipped: Schwager and Poeschel's closed form inverted
+      // (clipped_damping.hpp)
+      const double e = pair_restitution(m, a, b);
+      const double zeta = clipped_calibration
+                              ? linear_clipped_zeta(e, "materials " + m.names[a] + " and " + m.names[b])
+                              : -restitution_beta(e);
       LinearPair& p = pairs_[a * n + b];
-      p.gn_coef = -2.0 * beta * std::sqrt(kn);
-      p.gt_coef = tangential_damping ? -2.0 * beta * std::sqrt(kt) : 0.0;
-      p.mu_s = geometric_mean(mu[a], mu[b]);
+      p.gn_coef = 2.0 * zeta * std::sqrt(kn);
+      p.gt_coef = tangential_damping ? 2.0 * zeta * std::sqrt(kt) : 0.0;
+      p.mu_s = pair_friction(m, a, b);
     }
 }
 

@@ -8,8 +8,8 @@
 namespace grainlab::contact {
 
 struct LinearPair {
-  double gn_coef = 0;  // -2 beta sqrt(k_n): gamma_n = gn_coef sqrt(m*)
-  double gt_coef = 0;  // -2 beta sqrt(k_t): gamma_t = gt_coef sqrt(m*)
+  double gn_coef = 0;  // 2 zeta sqrt(k_n): gamma_n = gn_coef sqrt(m*)
+  double gt_coef = 0;  // 2 zeta sqrt(k_t): gamma_t = gt_coef sqrt(m*)
   double mu_s = 0;
 };
 
@@ -23,6 +23,7 @@ class LinearSpringDashpot : public ContactModel {
 
   double kn = 0, kt = 0;  // N/m
   bool limit_force = false, tangential_damping = true;
+  bool clipped_calibration = false;  // damping solved for the clipped force (needs limit_force)
 
  private:
   std::size_t n_mat_ = 0;

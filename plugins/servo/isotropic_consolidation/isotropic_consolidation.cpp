@@ -87,6 +87,13 @@ class IsotropicConsolidation final : public Servo {
     orig_mu_.clear();
     for (std::size_t m = 0; m < used.size(); ++m)
       if (used[m]) orig_mu_[m] = s.materials.get(m, "mu_s");
+    // It lowers the grains' own mu_s: a pair value between grain materials would hide that.
+    for (auto [a, _] : orig_mu_)
+      for (auto [b, __] : orig_mu_)
+        if (const MaterialPair* p = s.materials.pair_setting(a, b, "mu_s"))
+          throw InputError(p->pointer + "/mu_s: " + pointer_ +
+                           " reaches e0 by lowering the grains' mu_s, which this pair value would override; "
+                           "set mu_s on the material instead");
     if (!resumed_) {
       mu_ = mu_start_ >= 0 ? mu_start_ : orig_mu_.begin()->second;
       consolidated_ = false;

@@ -1,9 +1,11 @@
 #pragma once
 // Pair properties shared by the contact plugins (header only; each plugin is its own .so).
 // The equivalent moduli of the paper's section 2.1 (docs/paper.md): 1/E* = sum (1-nu^2)/E,
-// 1/G* = sum 2(2-nu)(1+nu)/E; and (a project convention) the pair value of restitution,
-// mu_s, mu_r, eta_r, beta_r is the geometric mean of both materials'.
+// 1/G* = sum 2(2-nu)(1+nu)/E; a rigid material (walls) adds nothing to either sum. The pair
+// value of restitution, mu_s, mu_r, eta_r, beta_r is the one /material_pairs gives for the
+// two materials, else (a project convention) the geometric mean of both materials'.
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -22,7 +24,10 @@ inline std::string material_pointer(const Materials& m, std::size_t k, const cha
   return "/materials/" + m.names[k] + "/" + key;
 }
 
+// A rigid material: E = +inf, nu = 0, so (1 - nu^2)/E and 2(2 - nu)(1 + nu)/E are exactly 0
+// and E*, G* are the other material's alone (the limit of a huge E, without its round-off).
 inline Elastic read_elastic(const Materials& m, std::size_t k) {
+  if (m.rigid(k)) return {std::numeric_limits<double>::infinity(), 0.0};
   Elastic el{m.get(k, "E"), m.get(k, "nu")};
   if (!(el.E > 0))
     throw InputError(material_pointer(m, k, "E") + ": Young's modulus must be > 0 Pa");
@@ -44,6 +49,24 @@ inline double read_bounded(const Materials& m, std::size_t k, const char* key, d
   return v;
 }
 
+// The pair value of coefficient `key` in [lo, hi] for materials a and b: /material_pairs'
+// value if one is given (checked against the same range, its pointer named), else the
+// geometric mean of both materials' values (each checked).
+inline double pair_coefficient(const Materials& m, std::size_t a, std::size_t b, const char* key,
+                               double lo, double hi) {
+  if (const MaterialPair* p = m.pair_setting(a, b, key)) {
+    const json& v = p->props.at(key);
+    const std::string ptr = p->pointer + "/" + key;
+    if (!v.is_number()) throw InputError(ptr + ": expected a number");
+    const double x = v.get<double>();
+    if (!(x >= lo && x <= hi))
+      throw InputError(ptr + ": " + number_text(x) + " is outside [" + number_text(lo) + ", " +
+                       (std::isinf(hi) ? std::string("inf)") : number_text(hi) + "]"));
+    return x;
+  }
+  return std::sqrt(read_bounded(m, a, key, lo, hi) * read_bounded(m, b, key, lo, hi));
+}
+
 inline double e_star(const Elastic& a, const Elastic& b) {
   return 1.0 / ((1 - a.nu * a.nu) / a.E + (1 - b.nu * b.nu) / b.E);
 }
@@ -61,9 +84,12 @@ inline double restitution_beta(double e) {
   return le / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
 }
 
-// Restitution read with its physical range [0, 1] (0 through restitution_beta's limit).
-inline double read_restitution(const Materials& m, std::size_t k) {
-  return read_bounded(m, k, "restitution", 0.0, 1.0);
+// The pair's restitution, in its physical range [0, 1] (0 through restitution_beta's limit).
+inline double pair_restitution(const Materials& m, std::size_t a, std::size_t b) {
+  return pair_coefficient(m, a, b, "restitution", 0.0, 1.0);
+}
+inline double pair_friction(const Materials& m, std::size_t a, std::size_t b) {
+  return pair_coefficient(m, a, b, "mu_s", 0.0, std::numeric_limits<double>::infinity());
 }
 
 }  // namespace grainlab::contact
