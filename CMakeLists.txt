@@ -12,6 +12,13 @@ endif()
 # with them GCC can neither vectorise a loop containing std::sqrt nor compute both sides of
 # a select (the contact kernels). Neither changes IEEE rounding: results stay bitwise.
 add_compile_options(-fno-math-errno -fno-trapping-math)
+# Sanitizer builds (CMakePresets.json "asan-ubsan", .ci/sanitize): every target, the plugins
+# included, so that a plugin's fault is caught in the plugin. UBSan findings are errors.
+set(GRAINLAB_SANITIZE "" CACHE STRING "sanitizers for every target, e.g. address,undefined (empty: none)")
+if(GRAINLAB_SANITIZE)
+  add_compile_options(-fsanitize=${GRAINLAB_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${GRAINLAB_SANITIZE})
+endif()
 find_program(GRAINLAB_CCACHE ccache)
 if(GRAINLAB_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${GRAINLAB_CCACHE})
