@@ -21,8 +21,9 @@ struct Particles;
 //
 // Convention (LIGGGHTS'): forces are those on i from j; n is the unit vector from j to i
 // (for a wall: the wall normal); overlap > 0; v is the relative velocity at the contact
-// point v_i - v_j - (R_i w_i + R_j w_j) x n  (wall: v_i - v_wall - R_i w_i x n);
-// wr is the relative angular velocity w_i - w_j (wall: w_i).
+// point v_i - v_j - (R_i w_i + R_j w_j) x n  (wall: v_i - v_wall - R_i w_i x n, v_wall the
+// wall's surface velocity at the foot of x_i on the plane: Wall::surface_velocity);
+// wr is the relative angular velocity w_i - w_j (wall: w_i - the wall's omega).
 struct ContactBatch {
   bool wall = false;           // j indexes walls, not particles
   std::size_t n = 0;

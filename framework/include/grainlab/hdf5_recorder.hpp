@@ -34,6 +34,9 @@ class Hdf5Recorder : public Recorder {
   // active fluid's cell fields under /snapshots/<k>/fluid (FluidSolver::write_fields of
   // s.fluid); also rewrites <dir>/snapshots.xdmf listing every snapshot as a time step.
   void snapshot(const SimState& s, const std::string& label);
+  // Whether snapshots also carry the particle-wall contacts (/snapshots/<k>/wall_contacts,
+  // outputs/snapshot_wall_contacts); off by default.
+  void set_snapshot_wall_contacts(bool on);
   std::string path() const;
 
   // Rows recorded so far in /series/<group> (in the file or buffered); 0 if absent.

@@ -66,10 +66,7 @@ void DemEngine::Impl::kick_and_drift() {
     worst = std::max(worst, ex * ex + ey * ey + ez * ez);
   }
   max_disp = std::sqrt(worst);
-  for (auto& w : s.walls.list) {
-    w.offset += dt * w.speed;
-    w.displacement_since_build += std::abs(dt * w.speed);
-  }
+  for (auto& w : s.walls.list) w.advance(dt);
 }
 
 std::size_t DemEngine::Impl::declare_models(std::vector<ContactModel*> m) {
@@ -255,10 +252,15 @@ json DemEngine::save_history() const {
   out["pw"] = dump(m.pw, true);
   // The state the neighbour list was built from, so a run resumed inside a stage rebuilds
   // the very same list (same candidates, same order, same sums: bit-identical).
-  json walls_disp = json::array();
-  for (const auto& w : m.s.walls.list) walls_disp.push_back(w.displacement_since_build);
+  json walls_disp = json::array(), walls_reach = json::array();
+  for (const auto& w : m.s.walls.list) {
+    walls_disp.push_back(w.displacement_since_build);
+    walls_reach.push_back(w.reach);
+  }
   out["build"] = {{"x0", m.x0}, {"y0", m.y0}, {"z0", m.z0}, {"wall_offset0", m.wall_offset0},
-                  {"wall_displacement", walls_disp}, {"builds_since_sort", m.builds_since_sort}};
+                  {"wall_n0", m.wall_n0}, {"wall_point0", m.wall_point0},
+                  {"wall_displacement", walls_disp}, {"wall_reach", walls_reach},
+                  {"builds_since_sort", m.builds_since_sort}};
   return out;
 }
 
@@ -279,10 +281,20 @@ void DemEngine::Impl::rebuild_saved_list(const json& b) {
                       z0 = b.at("z0").get<std::vector<double>>();
   const auto off0 = b.at("wall_offset0").get<std::vector<double>>();
   const auto disp = b.at("wall_displacement").get<std::vector<double>>();
+  // planes as they were at the build (older checkpoints: as now, walls only translated)
+  using V3 = std::array<double, 3>;
+  const auto n0 = b.value("wall_n0", json::array()).get<std::vector<V3>>();
+  const auto p0 = b.value("wall_point0", json::array()).get<std::vector<V3>>();
+  const auto reach = b.value("wall_reach", json::array()).get<std::vector<double>>();
+  const bool planes = n0.size() == W.size() && p0.size() == W.size() && reach.size() == W.size();
   std::vector<double> off(W.size());
+  std::vector<V3> n(W.size()), p(W.size());
   for (std::size_t k = 0; k < W.size(); ++k) {
     off[k] = W[k].offset;
+    n[k] = W[k].n;
+    p[k] = W[k].point;
     W[k].offset = off0[k];
+    if (planes) { W[k].n = n0[k]; W[k].point = p0[k]; }
   }
   P.x.swap(x0); P.y.swap(y0); P.z.swap(z0);
   m.no_sort_once = true;
@@ -290,7 +302,10 @@ void DemEngine::Impl::rebuild_saved_list(const json& b) {
   P.x.swap(x0); P.y.swap(y0); P.z.swap(z0);
   for (std::size_t k = 0; k < W.size(); ++k) {
     W[k].offset = off[k];
+    W[k].n = n[k];
+    W[k].point = p[k];
     W[k].displacement_since_build = disp[k];
+    if (planes) W[k].reach = reach[k];
   }
   m.builds_since_sort = b.at("builds_since_sort").get<std::int64_t>();
 }

@@ -27,6 +27,7 @@ struct DemEngine::Impl {
   std::vector<std::uint32_t> pj_start, pj_list, pj_owner;
   std::vector<double> x0, y0, z0;  // positions at the last build
   std::vector<double> wall_offset0;  // wall offsets at the last build
+  std::vector<std::array<double, 3>> wall_n0, wall_point0;  // and their planes (checkpoints)
   bool need_build = true;
   bool no_sort_once = false;  // the next build keeps the order (a checkpoint's list rebuilt)
   std::int64_t builds_since_sort = 0;

@@ -239,10 +239,15 @@ void DemEngine::Impl::forces() {
           pw.reff[q] = ra;
           pw.meff[q] = P.mass[a];
           const double cx = ra * P.wx[a], cy = ra * P.wy[a], cz = ra * P.wz[a];
-          pw.vx[q] = P.vx[a] - w.speed * nx - (cy * nz - cz * ny);
-          pw.vy[q] = P.vy[a] - w.speed * ny - (cz * nx - cx * nz);
-          pw.vz[q] = P.vz[a] - w.speed * nz - (cx * ny - cy * nx);
-          pw.wrx[q] = P.wx[a]; pw.wry[q] = P.wy[a]; pw.wrz[q] = P.wz[a];
+          // the wall's surface velocity where the particle touches it: the foot of its
+          // centre on the plane (a conveyor's or a turning plane's material point there)
+          const auto u = w.surface_velocity({P.x[a] - d * nx, P.y[a] - d * ny, P.z[a] - d * nz});
+          pw.vx[q] = P.vx[a] - u[0] - (cy * nz - cz * ny);
+          pw.vy[q] = P.vy[a] - u[1] - (cz * nx - cx * nz);
+          pw.vz[q] = P.vz[a] - u[2] - (cx * ny - cy * nx);
+          pw.wrx[q] = P.wx[a] - w.omega[0];
+          pw.wry[q] = P.wy[a] - w.omega[1];
+          pw.wrz[q] = P.wz[a] - w.omega[2];
           pw.fn[q] = pw.ftx[q] = pw.fty[q] = pw.ftz[q] = 0;
           pw.mx[q] = pw.my[q] = pw.mz[q] = pw.kn[q] = 0;
           SRC[q] = slot[k];

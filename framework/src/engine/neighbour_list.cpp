@@ -15,6 +15,19 @@ namespace grainlab {
 
 using detail::kNoParticle;
 
+namespace {
+// The largest distance of a particle centre from p: how far a rotating plane's turn about p
+// is felt (its far parts sweep fastest).
+double reach_of(const Particles& P, const std::array<double, 3>& p) {
+  double r2 = 0;
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    const double ex = P.x[a] - p[0], ey = P.y[a] - p[1], ez = P.z[a] - p[2];
+    r2 = std::max(r2, ex * ex + ey * ey + ez * ez);
+  }
+  return std::sqrt(r2);
+}
+}  // namespace
+
 void DemEngine::Impl::build() {
   Particles& P = s.particles;
   const std::size_t n = P.size();
@@ -197,9 +210,14 @@ void DemEngine::Impl::build() {
   reserve_pair_storage();
   x0 = P.x; y0 = P.y; z0 = P.z;
   wall_offset0.clear();
+  wall_n0.clear();
+  wall_point0.clear();
   for (auto& w : s.walls.list) {
     w.displacement_since_build = 0;
     wall_offset0.push_back(w.offset);
+    wall_n0.push_back(w.n);
+    wall_point0.push_back(w.point);
+    w.reach = w.rotates() ? reach_of(P, w.point) : 0.0;
   }
   max_disp = 0;
   need_build = false;

@@ -36,7 +36,12 @@ json walls_schema() {
   json plane = obj({{"name", str("wall name")},
                     {"point", vec3("a point of the plane (m)")},
                     {"normal", vec3("normal, pointing into the domain")},
-                    {"material", str("material name")}},
+                    {"material", str("material name")},
+                    {"velocity", vec3("prescribed velocity of the point (m/s): the normal part moves the "
+                                      "plane, the in-plane part is a conveyor's surface speed")},
+                    {"angular_velocity", vec3("prescribed angular velocity (rad/s) of the plane about its "
+                                              "point; the normal turns, the surface moves at "
+                                              "velocity + angular_velocity x (x - point)")}},
                    {"name", "point", "normal", "material"});
   return obj({{"cuboid", cuboid}, {"planes", {{"type", "array"}, {"items", plane}}}});
 }
@@ -184,6 +189,10 @@ json experiment_schema(const Registry& reg) {
   json material = material_properties();
   json outputs = obj({{"snapshots_every_steps", with_default({{"type", "integer"}, {"minimum", 0}}, 0)},
                       {"checkpoint", with_default({{"type", "boolean"}}, true)},
+                      {"snapshot_wall_contacts",
+                       {{"type", "boolean"},
+                        {"description", "snapshots also carry the particle-wall contacts (default false; "
+                                        "docs/results.md)"}}},
                       {"flush_every_steps", {{"type", "integer"}, {"minimum", 1}}}});
   json top = obj({{"experiment", {{"type", "string"}, {"minLength", 1}, {"description", "name of the run"}}},
                   {"description", str("free text")},

@@ -213,6 +213,12 @@ struct Checker {
       material_ref(w["cuboid"]["material"], "/walls/cuboid/material");
     if (w.contains("cuboid") && w["cuboid"].is_object()) {
       auto& c = w["cuboid"];
+      // The cell's walls move by a servo (their normal speed); a prescribed motion is a plane's.
+      for (const char* k : {"velocity", "angular_velocity"})
+        if (c.contains(k))
+          add("/walls/cuboid/" + std::string(k),
+              "a prescribed " + std::string(k) + " is only for planes (/walls/planes/<k>/" + k +
+                  "); the cuboid cell's walls are moved by a servo component (docs/servos.md)");
       if (c.contains("lo") && c.contains("hi") && c["lo"].is_array() && c["hi"].is_array() &&
           c["lo"].size() == 3 && c["hi"].size() == 3)
         for (int a = 0; a < 3; ++a)

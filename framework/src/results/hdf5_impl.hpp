@@ -11,6 +11,8 @@
 
 namespace grainlab {
 
+struct SimState;
+
 // Rows are buffered and written in blocks of this many (also the dataset chunk length):
 // one HDF5 write per block instead of one per row.
 inline constexpr std::size_t kSeriesChunkRows = 256;
@@ -32,6 +34,7 @@ struct SnapshotRecord {
   std::string label;
   std::size_t particles = 0;
   std::size_t contacts = 0;
+  long wall_contacts = -1;  // rows of /snapshots/<k>/wall_contacts; -1: not recorded
   // /snapshots/<k>/fluid (docs/results.md), when a fluid wrote its cell fields: node counts
   // per axis (x, y, z) and the cell-centred datasets below fluid/cells with their shapes
   // ({nz, ny, nx} scalars, {nz, ny, nx, 3} vectors).
@@ -43,6 +46,10 @@ struct SnapshotRecord {
 // Fills r.fluid* from the file's /snapshots/<r.group>/fluid (absent: r.fluid = false).
 // Throws RunError naming the dataset when the group does not follow docs/results.md.
 void read_fluid_record(hid_t file, SnapshotRecord& r);
+
+// Writes /snapshots/<k>/wall_contacts under `base` from s.pw (hdf5_wall_contacts.cpp);
+// returns its rows.
+std::size_t write_wall_contacts(hid_t file, const std::string& base, const SimState& s);
 
 // Rewrites <dir>/snapshots.xdmf (atomically: temp file + rename) listing every snapshot.
 // snapshots.xdmf over `snapshots` (the complete ones, in index order), which only grow
@@ -64,6 +71,7 @@ struct Hdf5Recorder::Impl {
   std::vector<SnapshotRecord> snapshots;  // complete snapshots, in index order
   std::size_t next_snapshot = 0;           // index of the next one
   XdmfIndex xdmf;                          // snapshots.xdmf over `snapshots`
+  bool wall_contacts = false;              // snapshots carry the wall contacts
 
   // The series for `group`, created on its first row (or reopened from an appended file).
   SeriesBuffer& series_for(const std::string& group,

@@ -1,5 +1,6 @@
 // /snapshots/<NNNNN>: particles and the touching particle-particle contacts of the last
-// step, plus the XDMF index ParaView opens (snapshots.xdmf).
+// step (and, when asked, the wall contacts), plus the XDMF index ParaView opens
+// (snapshots.xdmf).
 #include <cmath>
 #include <algorithm>
 #include <cstdio>
@@ -139,6 +140,7 @@ void Hdf5Recorder::snapshot(const SimState& s, const std::string& label) {
   // The fluid's cell fields of its last coupling (FluidSolver::write_fields), before the
   // attributes that mark the snapshot complete and before the XDMF index that describes them.
   SnapshotRecord rec{name, s.time, label, n, m};
+  if (impl_->wall_contacts) rec.wall_contacts = long(write_wall_contacts(f, base, s));
   if (const auto* fluid = dynamic_cast<const FluidSolver*>(s.fluid)) {
     fluid->write_fields(s, *this, base + "/fluid");
     read_fluid_record(f, rec);
@@ -150,7 +152,8 @@ void Hdf5Recorder::snapshot(const SimState& s, const std::string& label) {
   h5::write_attr(g.get(), "stage", s.stage);
   h5::write_attr(g.get(), "label", label);
   h5::write_attr(g.get(), "particles", static_cast<std::int64_t>(n));
-  h5::write_attr(g.get(), "contacts", static_cast<std::int64_t>(m));
+  if (rec.wall_contacts >= 0) h5::write_attr(g.get(), "wall_contacts", std::int64_t{rec.wall_contacts});
+  h5::write_attr(g.get(), "contacts", static_cast<std::int64_t>(m));  // last: complete
 
   impl_->snapshots.push_back(rec);
   impl_->next_snapshot = index + 1;
@@ -159,6 +162,8 @@ void Hdf5Recorder::snapshot(const SimState& s, const std::string& label) {
 }
 
 std::size_t Hdf5Recorder::snapshot_count() const { return impl_->snapshots.size(); }
+
+void Hdf5Recorder::set_snapshot_wall_contacts(bool on) { impl_->wall_contacts = on; }
 
 void Hdf5Recorder::Impl::load_snapshot_records() {
   snapshots.clear();
@@ -194,6 +199,8 @@ void Hdf5Recorder::Impl::load_snapshot_records() {
     r.label = h5::read_attr_string(sg.get(), "label");
     r.particles = static_cast<std::size_t>(h5::read_attr_double(sg.get(), "particles"));
     r.contacts = static_cast<std::size_t>(h5::read_attr_double(sg.get(), "contacts"));
+    if (h5::has_attr(sg.get(), "wall_contacts"))
+      r.wall_contacts = static_cast<long>(h5::read_attr_double(sg.get(), "wall_contacts"));
     read_fluid_record(file.get(), r);
     snapshots.push_back(r);
   }

@@ -1,5 +1,6 @@
 // snapshots.xdmf: an XDMF 3 temporal collection over /snapshots in results.h5, so ParaView
-// (Xdmf3 reader) shows particles as points and touching contacts as lines (force chains).
+// (Xdmf3 reader) shows particles as points and touching contacts as lines (force chains),
+// and the wall contacts, when recorded, as points at their contact points.
 #include <pugixml.hpp>
 
 #include <cstdio>
@@ -104,6 +105,26 @@ void step_grid(pugi::xml_node parent, const SnapshotRecord& s, const std::string
   attribute(pg, "force", "Vector", "Node", n3, false, h5_name, base + "/force");
   attribute(pg, "force_magnitude", "Scalar", "Node", n, false, h5_name,
             base + "/force_magnitude");
+
+  if (s.wall_contacts > 0) {
+    // Wall contacts as points at the contact points (their own geometry), with the force.
+    const std::string w = std::to_string(s.wall_contacts), wb = base + "/wall_contacts";
+    auto wg = step.append_child("Grid");
+    wg.append_attribute("Name") = "wall_contacts";
+    wg.append_attribute("GridType") = "Uniform";
+    auto wt = wg.append_child("Topology");
+    wt.append_attribute("TopologyType") = "Polyvertex";
+    wt.append_attribute("NumberOfElements") = w.c_str();
+    wt.append_attribute("NodesPerElement") = "1";
+    data_item(wt, w, true, h5_name, wb + "/xdmf_vertices");
+    auto geo = wg.append_child("Geometry");
+    geo.append_attribute("GeometryType") = "XYZ";
+    data_item(geo, w + " 3", false, h5_name, wb + "/point");
+    attribute(wg, "particle", "Scalar", "Node", w, true, h5_name, wb + "/particle");
+    attribute(wg, "wall", "Scalar", "Node", w, true, h5_name, wb + "/wall");
+    attribute(wg, "fn", "Scalar", "Node", w, false, h5_name, wb + "/fn");
+    attribute(wg, "force", "Vector", "Node", w + " 3", false, h5_name, wb + "/force");
+  }
 
   if (s.contacts == 0) return;
   // Contacts as 2-node lines between the particle centres, on the same points.

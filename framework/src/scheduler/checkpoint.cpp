@@ -105,7 +105,8 @@ static void particles_from(const json& j, Particles& P) {
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
   json walls = json::array();
   for (const auto& w : c.state->walls.list)
-    walls.push_back({{"name", w.name}, {"offset", w.offset}, {"speed", w.speed}});
+    walls.push_back({{"name", w.name}, {"offset", w.offset}, {"speed", w.speed},
+                     {"normal", w.n}, {"point", w.point}});  // a turned or moved plane
   json j = {{"format", "grainlab-checkpoint-1"},
             {"next_stage", c.next_stage},
             {"mid_stage", c.mid_stage},
@@ -168,6 +169,9 @@ void restore_state_checked(const json& j, SimState& s) {
   for (std::size_t k = 0; k < walls.size(); ++k) {
     s.walls.list[k].offset = walls[k].at("offset").get<double>();
     s.walls.list[k].speed = walls[k].at("speed").get<double>();
+    // (a checkpoint before planes could move has no normal or point: the graph's hold)
+    if (walls[k].contains("normal")) s.walls.list[k].n = walls[k].at("normal").get<std::array<double, 3>>();
+    if (walls[k].contains("point")) s.walls.list[k].point = walls[k].at("point").get<std::array<double, 3>>();
   }
   s.time = j.at("time").get<double>();
   if (j.contains("dt")) s.dt = j.at("dt").get<double>();

@@ -66,6 +66,7 @@ void build_scene(const json& doc, SimState& s) {
         wall.n = {0, 0, 0};
         wall.n[a] = side ? -1.0 : 1.0;
         wall.offset = side ? -hi[a] : lo[a];
+        wall.point = side ? hi : lo;  // a corner of the cell on this face
         wall.material = mat;
         s.walls.cell.index[a][side] = static_cast<int>(s.walls.list.size());
         s.walls.list.push_back(wall);
@@ -84,8 +85,17 @@ void build_scene(const json& doc, SimState& s) {
       for (auto& c : n) c /= len;
       const auto p = vec3(ps[k].at("point"), ptr + "/point");
       wall.n = n;
+      wall.point = p;
       wall.offset = n[0] * p[0] + n[1] * p[1] + n[2] * p[2];
       wall.material = material_index(s, ps[k].at("material"), ptr + "/material");
+      // A prescribed motion: the point moves at velocity, the plane turns about it.
+      if (ps[k].contains("velocity") || ps[k].contains("angular_velocity")) {
+        wall.prescribed = true;
+        if (ps[k].contains("velocity")) wall.velocity = vec3(ps[k].at("velocity"), ptr + "/velocity");
+        if (ps[k].contains("angular_velocity"))
+          wall.omega = vec3(ps[k].at("angular_velocity"), ptr + "/angular_velocity");
+        wall.speed = n[0] * wall.velocity[0] + n[1] * wall.velocity[1] + n[2] * wall.velocity[2];
+      }
       s.walls.list.push_back(wall);
     }
   }

@@ -323,6 +323,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
   const std::int64_t snap_every = outputs.value("snapshots_every_steps", std::int64_t(0));
   const std::int64_t flush_every = outputs.value("flush_every_steps", std::int64_t(20000));
   const bool checkpoints = outputs.value("checkpoint", true);
+  rec.set_snapshot_wall_contacts(outputs.value("snapshot_wall_contacts", false));
 
   g_interrupted = false;
   g_checkpoint_requested = false;
@@ -524,14 +525,16 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     // The load each wall carries (N) and its impulse over the stage so far (N s: the
     // momentum the walls took, e.g. a fluid's push summed whatever the coupling interval).
     s.metrics.set_writer("scheduler");
-    std::vector<std::array<std::string, 6>> wall_keys;
+    // And how many particles touch it.
+    std::vector<std::array<std::string, 7>> wall_keys;
     for (const auto& w : s.walls.list) {
-      std::array<std::string, 6> k;
+      std::array<std::string, 7> k;
       for (int d = 0; d < 3; ++d) {
         k[d] = "wall_force_" + w.name + "_" + "xyz"[d];
         k[3 + d] = "wall_impulse_" + w.name + "_" + "xyz"[d];
         if (!continuing) s.metrics[k[3 + d]] = 0.0;
       }
+      k[6] = "wall_contacts_" + w.name;
       wall_keys.push_back(std::move(k));
     }
     auto publish = [&] {
@@ -542,8 +545,10 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       s.metrics["kinetic_energy"] = engine.kinetic_energy();
       s.metrics["max_overlap_fraction"] = engine.max_overlap_fraction();
       s.metrics["contacts"] = double(engine.stats().contacts);
-      for (std::size_t k = 0; k < s.walls.list.size(); ++k)
+      for (std::size_t k = 0; k < s.walls.list.size(); ++k) {
         for (int d = 0; d < 3; ++d) s.metrics[wall_keys[k][d]] = s.walls.list[k].force[d];
+        s.metrics[wall_keys[k][6]] = double(s.walls.list[k].contacts);
+      }
     };
     auto add_impulse = [&] {
       for (std::size_t k = 0; k < s.walls.list.size(); ++k)

@@ -92,7 +92,7 @@ PluginInfo info() {
   return make_plugin<TimeSeries>(
       "sink/time_series", "1.0",
       "Any published metrics (kinetic_energy, max_overlap_fraction, contacts, wall_force_<wall>_<x|y|z>, "
-      "wall_impulse_*, a servo's or a fluid's, docs/results.md \"Metrics\") recorded at the sink's `every` into "
+      "wall_impulse_*, wall_contacts_<wall>, a servo's or a fluid's: docs/metrics.md) recorded at the sink's `every` into "
       "/series/<group>, with step, time and stage_index; in any scene. A name ending in '*' takes every metric "
       "with that prefix.",
       {P("metrics", ParamType::String, "",
