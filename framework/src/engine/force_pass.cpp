@@ -241,7 +241,10 @@ void DemEngine::Impl::forces() {
           const double cx = ra * P.wx[a], cy = ra * P.wy[a], cz = ra * P.wz[a];
           // the wall's surface velocity where the particle touches it: the foot of its
           // centre on the plane (a conveyor's or a turning plane's material point there)
-          const auto u = w.surface_velocity({P.x[a] - d * nx, P.y[a] - d * ny, P.z[a] - d * nz});
+          // (a cell wall's is speed n: no call in the common case)
+          const std::array<double, 3> u =
+              w.prescribed ? w.surface_velocity({P.x[a] - d * nx, P.y[a] - d * ny, P.z[a] - d * nz})
+                           : std::array<double, 3>{w.speed * nx, w.speed * ny, w.speed * nz};
           pw.vx[q] = P.vx[a] - u[0] - (cy * nz - cz * ny);
           pw.vy[q] = P.vy[a] - u[1] - (cz * nx - cx * nz);
           pw.vz[q] = P.vz[a] - u[2] - (cx * ny - cy * nx);
