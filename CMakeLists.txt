@@ -17,6 +17,19 @@ if(GRAINLAB_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${GRAINLAB_CCACHE})
 endif()
 
+# The fuzzing build (tests/fuzz/run_fuzz.sh, its own build folder): clang, every library
+# instrumented for libFuzzer's coverage and for AddressSanitizer and UBSan (UB aborts), so
+# a finding inside the core or a plugin is caught where it happens.
+option(GRAINLAB_FUZZ "build tests/fuzz as libFuzzer targets (clang, a separate build folder)" OFF)
+if(GRAINLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRAINLAB_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/framework/cmake)
 include(GNUInstallDirs)
 include(GrainlabDependencies)   # find_package for every dependency, naming Debian packages

@@ -14,15 +14,16 @@ target_include_directories(grainlab_core SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS}
   ${GRAINLAB_PUGIXML_INC} ${GRAINLAB_VALIJSON_INC})
 target_compile_options(grainlab_core PRIVATE -Wall -Wextra -Wpedantic)
 
-# Search paths the registry knows without being told.
+# Search paths the registry knows without being told: the build tree's plugin folder, used
+# only by a core library that lies inside the build tree (search_paths.cpp).
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
   OUTPUT_VARIABLE GRAINLAB_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT GRAINLAB_GIT_REV)
   set(GRAINLAB_GIT_REV unknown)
 endif()
 target_compile_definitions(grainlab_core PRIVATE
+  GRAINLAB_BUILD_TREE="${CMAKE_BINARY_DIR}"
   GRAINLAB_BUILD_PLUGIN_DIR="${GRAINLAB_PLUGIN_BUILD_DIR}"
-  GRAINLAB_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${GRAINLAB_PLUGIN_INSTALL_DIR}"
   GRAINLAB_GIT_REV="${GRAINLAB_GIT_REV}"
   GRAINLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(grainlab_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

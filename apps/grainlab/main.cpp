@@ -145,7 +145,13 @@ int main(int argc, char** argv) {
       opt.resume = resume;
       opt.checkpoint_at_steps = checkpoint_at;
       opt.quiet = quiet;
-      run_experiment(doc, reg, opt);
+      try {
+        run_experiment(doc, reg, opt);
+      } catch (InputError& e) {  // found while running (an unpublished metric): name the file too
+        for (auto& m : e.messages)
+          if (m.rfind("/", 0) == 0) m = file + ": " + m;
+        throw;
+      }
     } else if (*advise_args.command) {
       return cli::run_advise_command(advise_args, default_registry());
     } else if (*sweep_args.sweep) {

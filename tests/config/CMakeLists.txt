@@ -23,14 +23,18 @@ config_test_plugin(dup probe_a NAME probe_plugin.cpp)
 config_test_plugin(dup probe_b NAME probe_plugin.cpp)
 config_test_plugin(badname flat NAME probe_plugin.cpp DEFINES PROBE_NAME="flatname")
 config_test_plugin(badcat weird NAME probe_plugin.cpp DEFINES PROBE_NAME="weather/rain")
+# A factory (constructor) and a setup that throw: reported with the plugin's name.
+config_test_plugin(throwctor probe NAME probe_plugin.cpp DEFINES PROBE_THROW_IN_CONSTRUCTOR)
+config_test_plugin(throwsetup probe NAME probe_plugin.cpp DEFINES PROBE_THROW_IN_SETUP)
 # Same name as the good probe in another directory: shadowed, not a conflict.
 config_test_plugin(shadow probe NAME probe_plugin.cpp)
 
 grainlab_add_test(config_tests
   SOURCES test_params.cpp test_registry.cpp test_documents.cpp test_validation.cpp
-          test_generated.cpp test_cli.cpp ${PROJECT_SOURCE_DIR}/apps/grainlab/listing.cpp
+          test_generated.cpp test_cli.cpp test_checkpoint_checks.cpp ${PROJECT_SOURCE_DIR}/apps/grainlab/listing.cpp
   TIMEOUT 60)
-target_include_directories(config_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/grainlab)
+target_include_directories(config_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/grainlab
+  ${PROJECT_SOURCE_DIR}/framework/src/scheduler)  # checkpoint.hpp
 target_compile_definitions(config_tests PRIVATE GRAINLAB_CONFIG_TEST_PLUGINS="${test_plugin_root}")
 add_dependencies(config_tests ${config_test_plugins} grainlab)
 
@@ -45,4 +49,13 @@ if(GRAINLAB_PYTHON3)
   add_test(NAME sweeps_generated
     COMMAND ${GRAINLAB_PYTHON3} ${PROJECT_SOURCE_DIR}/apps/experiments/make_sweeps.py --check)
   set_tests_properties(sweeps_generated PROPERTIES TIMEOUT 60)
+endif()
+
+# The bad-document corpus: every file through the real `grainlab validate` (or `run`), its
+# exit code and message checked (bad_documents/manifest.tsv).
+if(GRAINLAB_PYTHON3)
+  add_test(NAME bad_documents
+    COMMAND ${GRAINLAB_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/bad_documents/run_corpus.py $<TARGET_FILE:grainlab>)
+  set_tests_properties(bad_documents PROPERTIES TIMEOUT 900
+    ENVIRONMENT "GRAINLAB_PLUGIN_PATH=${GRAINLAB_PLUGIN_BUILD_DIR}")
 endif()

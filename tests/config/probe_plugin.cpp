@@ -7,10 +7,20 @@
 #define PROBE_NAME "sink/config_probe"
 #endif
 
+#include <stdexcept>
+
 namespace {
 class Probe : public grainlab::Sink {
  public:
-  void setup(grainlab::Setup& s) override { scale_ = s.params.num("scale"); }
+#ifdef PROBE_THROW_IN_CONSTRUCTOR  // the registry must name the plugin whose factory threw
+  Probe() { throw std::runtime_error("the probe's constructor failed"); }
+#endif
+  void setup(grainlab::Setup& s) override {
+#ifdef PROBE_THROW_IN_SETUP  // the scheduler must name the plugin whose setup threw
+    throw std::out_of_range("the probe's setup failed");
+#endif
+    scale_ = s.params.num("scale");
+  }
   void observe(const grainlab::SimState& s, grainlab::Recorder& out) override {
     out.row("probe", {{"n", double(s.particles.size())}, {"scaled_time", scale_ * s.time}});
   }

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <vector>
 #include <grainlab/experiment.hpp>
 #include <grainlab/version.hpp>
 
@@ -17,16 +20,20 @@ struct Result {
   std::string out;
 };
 
-// Runs grainlab with `args`, stdout and stderr together.
-Result grainlab_cli(const std::string& args, const std::string& plugin_case = "good") {
-  std::string cmd = "GRAINLAB_PLUGIN_PATH=" + cfgtest::plugin_case(plugin_case) + " " GRAINLAB_BINARY_DIR "/bin/grainlab " +
-                    args + " 2>&1";
+// Runs grainlab with `args` and GRAINLAB_PLUGIN_PATH=`path`, stdout and stderr together.
+Result grainlab_with_path(const std::string& args, const std::string& path) {
+  std::string cmd = "GRAINLAB_PLUGIN_PATH=" + path + " " GRAINLAB_BINARY_DIR "/bin/grainlab " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
   while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// The same with the test plugins of one case (tests/config/CMakeLists.txt).
+Result grainlab_cli(const std::string& args, const std::string& plugin_case = "good") {
+  return grainlab_with_path(args, cfgtest::plugin_case(plugin_case));
 }
 
 std::string doc_text(int max_steps) {
@@ -109,4 +116,64 @@ TEST(Cli, Listings) {
   r = grainlab_cli("plugins --markdown");
   EXPECT_EQ(r.code, 0);
   EXPECT_HAS(r.out, "### sink/config_probe (version 0.3)");
+}
+
+// A truncated copy of a real plugin and random bytes named like a plugin, in the search
+// path: every command still works and warns once per file, naming it and why; only an
+// experiment asking for the broken plugin fails, exit 2, naming the plugin, file and reason.
+// (They used to stop every command: a SIGBUS, then "plugin library ... is truncated".)
+TEST(Cli, BrokenPluginLibrariesAreSkippedWithAWarning) {
+  const auto dir = std::filesystem::path(cfgtest::temp_file("x", "")).parent_path() / "broken_plugins";
+  std::filesystem::create_directories(dir);
+  const auto real = std::filesystem::path(GRAINLAB_TEST_PLUGIN_DIR) / "libgrainlab_contact_hertz_mindlin.so";
+  {
+    std::ifstream in(real, std::ios::binary);
+    std::vector<char> half(std::filesystem::file_size(real) / 2);
+    in.read(half.data(), std::streamsize(half.size()));
+    std::ofstream(dir / "libgrainlab_contact_broken.so", std::ios::binary).write(half.data(), std::streamsize(half.size()));
+    std::string junk(3000, '\0');
+    unsigned x = 7;
+    for (auto& c : junk) c = char((x = x * 1103515245u + 12345u) >> 16);
+    std::ofstream(dir / "libgrainlab_junk.so", std::ios::binary) << junk;
+  }
+  const std::string path = dir.string() + ":" + cfgtest::plugin_case("good");
+  const std::string warn_junk = "warning: skipping plugin library " + (dir / "libgrainlab_junk.so").string() +
+                                ": it is not an ELF file; rebuild or remove it";
+  const std::string warn_trunc =
+      "warning: skipping plugin library " + (dir / "libgrainlab_contact_broken.so").string() + ": it is truncated";
+  auto r = grainlab_with_path("plugins", path);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_HAS(r.out, warn_junk);
+  EXPECT_HAS(r.out, warn_trunc);
+  EXPECT_HAS(r.out, "contact/hertz_mindlin");  // the real plugins are listed
+  auto f = cfgtest::temp_file("cli.json", doc_text(100));
+  r = grainlab_with_path("validate " + f, path);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_HAS(r.out, "valid (1 components, 1 stages)");
+  EXPECT_HAS(r.out, warn_junk);
+  json doc = json::parse(doc_text(100));
+  doc["components"].push_back({{"id", "c"}, {"plugin", "contact/broken"}});
+  doc["stages"][0]["components"].push_back("c");
+  auto b = cfgtest::temp_file("needs_broken.json", doc.dump());
+  const std::string needed = "error: " + b + ": /components/1/plugin: plugin 'contact/broken' is unavailable: its library " +
+                             (dir / "libgrainlab_contact_broken.so").string() + " was skipped: it is truncated";
+  r = grainlab_with_path("validate " + b, path);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_HAS(r.out, needed);
+  r = grainlab_with_path("run -q " + b + " --out " + (dir / "out").string(), path);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_HAS(r.out, needed);
+  std::filesystem::remove_all(dir);
+}
+
+// A plugin whose constructor or setup throws is named in the message.
+TEST(Cli, AThrowingPluginIsNamed) {
+  auto f = cfgtest::temp_file("cli.json", doc_text(100));
+  auto out = std::filesystem::path(f).parent_path() / "throw_out";
+  auto r = grainlab_cli("run -q " + f + " --out " + out.string(), "throwsetup");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_HAS(r.out, "run failed: sink/config_probe: the probe's setup failed (setting up component 'probe')");
+  r = grainlab_cli("run -q " + f + " --out " + out.string(), "throwctor");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_HAS(r.out, "error: sink/config_probe: the probe's constructor failed (creating the component, ");
 }

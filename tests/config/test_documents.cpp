@@ -160,7 +160,7 @@ TEST(Overrides, ErrorsNameThePointer) {
 TEST(Documents, OutOfRangeNumbersAndIndicesAreBadInput) {
   auto p = cfgtest::temp_file("huge.json", "{\"experiment\": \"x\", \"dem\": {\"dt\": 1e400}}\n");
   std::string e = input_error([&] { load_document(p); });
-  EXPECT_HAS(e, p + ": invalid JSON: number overflow parsing '1e400'; numbers must fit a double");
+  EXPECT_HAS(e, p + ":1:35 (byte 34): invalid JSON: number overflow parsing '1e400'; numbers must fit a double");
   json doc = {{"components", json::array({json::object()})}};
   EXPECT_HAS(input_error([&] { apply_override(doc, "/components/0/x=1e999"); }), "'1e999' is past a double's range");
   EXPECT_HAS(input_error([&] { apply_override(doc, "/components/999999999999999999999/x=1"); }),
@@ -174,16 +174,71 @@ TEST(Documents, OutOfRangeNumbersAndIndicesAreBadInput) {
 // nested past 16 levels (their memory doubled per level): each is bad input with its place.
 TEST(Documents, DuplicateKeysAndDeepNestingAreBadInput) {
   auto dup = cfgtest::temp_file("dup.json", R"({"experiment": "a", "dem": {"dt": 1e-6, "dt": 2e-6}})");
-  EXPECT_HAS(input_error([&] { load_document(dup); }), dup + ": invalid JSON: key 'dt' appears twice in one object");
+  EXPECT_HAS(input_error([&] { load_document(dup); }), dup + ": /dem/dt: invalid JSON: key 'dt' appears twice in one object");
+  auto dup2 = cfgtest::temp_file("dup2.json", R"({"c": [{"id": "a"}, [1, {"x": 1}], {"p": {"k": 1, "k": 2}}]})");
+  EXPECT_HAS(input_error([&] { load_document(dup2); }), dup2 + ": /c/2/p/k: invalid JSON: key 'k' appears twice");
   std::string deep;
   for (int i = 0; i < 100000; ++i) deep += "{\"a\":";
   deep += "1";
   deep += std::string(100000, '}');
   auto dj = cfgtest::temp_file("deep.json", deep);
-  EXPECT_HAS(input_error([&] { load_document(dj); }), "nested more than 256 levels deep");
+  EXPECT_HAS(input_error([&] { load_document(dj); }), dj + ":1:1276 (byte 1275): invalid JSON: nested more than 256 levels deep");
   std::string xml = "<grainlab>";
   for (int i = 0; i < 30000; ++i) xml += "<a>";
   for (int i = 0; i < 30000; ++i) xml += "</a>";
   xml += "</grainlab>";
   EXPECT_HAS(input_error([&] { xml_to_json(xml, "deep.xml"); }), "nested more than 256 levels deep");
+}
+
+// XML entities: only the five predefined ones and numeric references. A DTD (where entities
+// and the "billion laughs" are declared) and any other reference are refused with the line,
+// column and byte; pugixml used to skip the DTD and keep "&custom;" as literal text (exit 0).
+TEST(Documents, XmlEntitiesOtherThanThePredefinedAreRefused) {
+  json ok = xml_to_json("<grainlab><a>x &lt;&gt;&amp;&quot;&apos; &#233;&#xE9;</a><b type=\"string\">&#49;</b>"
+                        "<entry key=\"a&amp;b\">1</entry><c><![CDATA[&raw;]]></c></grainlab>",
+                        "ok.xml");
+  EXPECT_EQ(ok["a"], "x <>&\"' \u00e9\u00e9");
+  EXPECT_EQ(ok["a&b"], 1);
+  EXPECT_EQ(ok["b"], "1");  // a reference in typed text
+  EXPECT_EQ(ok["c"], "&raw;");  // CDATA holds no references
+  EXPECT_HAS(input_error([] {
+               xml_to_json("<?xml version=\"1.0\"?>\n<!DOCTYPE grainlab [<!ENTITY e \"boom\">]>\n<grainlab><a>&e;</a></grainlab>",
+                           "dtd.xml");
+             }),
+             "dtd.xml:2:");
+  EXPECT_HAS(input_error([] { xml_to_json("<!DOCTYPE grainlab SYSTEM \"x.dtd\"><grainlab/>", "sys.xml"); }),
+             "a <!DOCTYPE> (DTD, entity declarations) is not allowed");
+  std::string e = input_error([] { xml_to_json("<grainlab>\n  <a>x &custom; y</a>\n</grainlab>", "ent.xml"); });
+  EXPECT_HAS(e, "ent.xml:2:8 (byte 18): the entity reference '&custom;' is not allowed");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab><a type=\"&t;\">1</a></grainlab>", "attr.xml"); }),
+             "attr.xml:1:20 (byte 19): the entity reference '&t;' is not allowed");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab><a>fish & chips</a></grainlab>", "bare.xml"); }),
+             "bare.xml:1:19 (byte 18): a bare '&'; write it as &amp;");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab><a>&#xD800;</a></grainlab>", "sur.xml"); }),
+             "'&#xD800;' is not a valid character reference");
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab><a>&#0;</a></grainlab>", "nul.xml"); }),
+             "'&#0;' is not a valid character reference");
+}
+
+// Text that is not UTF-8 (a Latin-1 file, a stray byte, an overlong form, a surrogate) is
+// refused with its byte offset in both syntaxes. A Latin-1 XML file used to be read byte
+// for byte and fail at the first JSON dump with a library message and exit 1.
+TEST(Documents, InvalidUtf8AndLatin1AreRefusedWithTheByte) {
+  EXPECT_HAS(input_error([] { xml_to_json("<grainlab>\n<a>caf\xE9</a></grainlab>", "latin1.xml"); }),
+             "latin1.xml:2:7 (byte 17): invalid UTF-8 (byte 0xE9); the file looks like Latin-1 text");
+  auto j = cfgtest::temp_file("latin1.json", "{\"experiment\": \"caf\xE9\"}");
+  EXPECT_HAS(input_error([&] { load_document(j); }), j + ":1:20 (byte 19): invalid UTF-8 (byte 0xE9)");
+  for (std::string bad : {std::string("\xC0\xAF"), std::string("\xED\xA0\x80"), std::string("\xF4\x90\x80\x80"),
+                          std::string("\xE2\x82"), std::string("\xFF")}) {
+    auto f = cfgtest::temp_file("bad_utf8.json", "{\"experiment\": \"" + bad + "\"}");
+    EXPECT_HAS(input_error([&] { load_document(f); }), ":1:17 (byte 16): invalid UTF-8") << bad.size();
+  }
+  EXPECT_EQ(xml_to_json("<grainlab><a>\xCF\x83' \xE2\x88\x92 \xF0\x9F\x98\x80</a></grainlab>", "ok.xml")["a"],
+            "\xCF\x83' \xE2\x88\x92 \xF0\x9F\x98\x80");
+  EXPECT_HAS(input_error([] {
+               xml_to_json("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<grainlab><a>1</a></grainlab>", "decl.xml");
+             }),
+             "decl.xml:1:3 (byte 2): the document declares encoding 'ISO-8859-1'; grainlab reads UTF-8 only");
+  json doc = {{"experiment", "x"}};
+  EXPECT_HAS(input_error([&] { apply_override(doc, "/experiment=caf\xE9"); }), "invalid UTF-8 (byte 0xE9)");
 }

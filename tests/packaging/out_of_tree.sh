@@ -24,6 +24,19 @@ test -x "$prefix/bin/grainlab"
 test -f "$prefix/lib/cmake/grainlab/grainlabConfig.cmake"
 test -f "$prefix/lib/libgrainlab_mesh.so"
 
+echo "== the installed grainlab loads its own plugins, never the build tree's"
+# (the build tree's plugin folder was compiled into the core library and searched first)
+env -u GRAINLAB_PLUGIN_PATH "$prefix/bin/grainlab" plugins --json > "$tmp/installed.json"
+/usr/bin/python3 - "$tmp/installed.json" "$prefix" <<'PY'
+import json, os, sys
+prefix = os.path.realpath(sys.argv[2])
+libs = [os.path.realpath(p["library"]) for p in json.load(open(sys.argv[1]))]
+assert libs, "the installed grainlab found no plugins"
+outside = [l for l in libs if not l.startswith(prefix + "/")]
+assert not outside, "the installed grainlab loaded plugins from outside its prefix: " + ", ".join(outside)
+print(len(libs), "plugins, all from", prefix)
+PY
+
 echo "== build the example plugin out of tree"
 cp -r "$src/tests/packaging/example_plugin" "$tmp/example"
 cmake -S "$tmp/example" -B "$tmp/example-build" -DCMAKE_BUILD_TYPE=Release \

@@ -12,6 +12,9 @@ class Registry;
 
 // Reads a .json or .xml file into the document model; InputError names the file and line.
 json load_document(const std::string& path);
+// A document's text, read as load_document reads the file `source_name` (JSON, or XML when
+// the name ends in .xml): the readers without the file, e.g. for the fuzz targets.
+json parse_document(const std::string& text, const std::string& source_name);
 json xml_to_json(const std::string& xml_text, const std::string& source_name = "<xml>");
 std::string json_to_xml(const json& doc);
 std::string to_json_text(const json& doc);

@@ -6,11 +6,15 @@
 //   the text would read as a number or boolean; null -> type="null"; empty object/array
 //   -> type="object"/type="array" with no children.
 #include <pugixml.hpp>
+#include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <regex>
 #include <sstream>
 
 #include "grainlab/errors.hpp"
 #include "grainlab/experiment.hpp"
+#include "text_checks.hpp"
 
 namespace grainlab {
 namespace {
@@ -85,6 +89,14 @@ void write_value(pugi::xml_node node, const json& v) {
 struct Reader {
   const std::string& text;
   const std::string& source;
+  const char* base;  // pugixml's copy of `text`: a value's pointer minus base is its offset
+
+  // Text or an attribute value as written, its entity references replaced (or refused).
+  std::string decoded(const char* raw) const {
+    if (!std::strchr(raw, '&')) return raw;  // the common case, and "" need not be in the buffer
+    return detail::decode_xml_escapes(raw, static_cast<std::size_t>(raw - base), text, source);
+  }
+  std::string attr(pugi::xml_node n, const char* name) const { return decoded(n.attribute(name).value()); }
 
   [[noreturn]] void fail(pugi::xml_node n, const std::string& msg) const {
     std::ptrdiff_t off = n.offset_debug();
@@ -97,7 +109,8 @@ struct Reader {
   std::string own_text(pugi::xml_node n) const {
     std::string s;
     for (auto c : n.children())
-      if (c.type() == pugi::node_pcdata || c.type() == pugi::node_cdata) s += c.value();
+      if (c.type() == pugi::node_pcdata) s += decoded(c.value());
+      else if (c.type() == pugi::node_cdata) s += c.value();  // CDATA holds no references
     return s;
   }
 
@@ -115,7 +128,7 @@ struct Reader {
   // Nesting past 256 levels is refused (the reading recurses; 30,000 overflowed the stack).
   json read(pugi::xml_node n, int depth = 0) const {
     if (depth > 256) fail(n, "nested more than 256 levels deep");
-    std::string type = n.attribute("type").value();
+    std::string type = attr(n, "type");
     for (auto a : n.attributes()) {
       std::string an = a.name();
       if (an != "type" && an != "key") fail(n, "unexpected attribute '" + an + "' (only type and key are used)");
@@ -132,7 +145,7 @@ struct Reader {
       for (auto c : n.children()) {
         if (c.type() != pugi::node_element) continue;
         std::string key = c.name();
-        if (key == "entry" && c.attribute("key")) key = c.attribute("key").value();
+        if (key == "entry" && c.attribute("key")) key = attr(c, "key");
         else if (c.attribute("key")) fail(c, "the key attribute belongs on <entry> elements only");
         if (o.contains(key)) fail(c, "key '" + key + "' appears twice");
         o[key] = read(c, depth + 1);
@@ -189,10 +202,37 @@ std::string json_to_xml(const json& doc) {
   return out.str();
 }
 
+namespace {
+
+// Before the elements: no DTD (it is where entities are declared) and no encoding other
+// than UTF-8 declared (the text is read as UTF-8; a Latin-1 file would be misread).
+void check_prolog(const pugi::xml_document& x, const std::string& text, const std::string& source) {
+  for (auto n : x.children()) {
+    const auto at = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, n.offset_debug()));
+    if (n.type() == pugi::node_doctype)
+      throw InputError(detail::location(source, text, at) +
+                       ": a <!DOCTYPE> (DTD, entity declarations) is not allowed in a grainlab document; remove it");
+    if (n.type() == pugi::node_declaration && n.attribute("encoding")) {
+      std::string enc = n.attribute("encoding").value();
+      for (auto& ch : enc) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+      if (enc != "utf-8" && enc != "utf8")
+        throw InputError(detail::location(source, text, at) + ": the document declares encoding '" +
+                         n.attribute("encoding").value() +
+                         "'; grainlab reads UTF-8 only: convert the file (iconv -t utf-8) and declare encoding=\"UTF-8\"");
+    }
+  }
+}
+
+}  // namespace
+
 json xml_to_json(const std::string& xml_text, const std::string& source_name) {
+  detail::check_utf8(xml_text, source_name);
   pugi::xml_document x;
-  // Keep whitespace-only strings and carriage returns: the mapping is lossless.
-  unsigned opts = (pugi::parse_default & ~pugi::parse_eol) | pugi::parse_ws_pcdata_single;
+  // Keep whitespace-only strings and carriage returns: the mapping is lossless. Entity
+  // references are replaced by decode_xml_escapes, which refuses all but the predefined
+  // ones; the declaration and a DTD are parsed to be checked.
+  unsigned opts = (pugi::parse_default & ~pugi::parse_eol & ~pugi::parse_escapes) | pugi::parse_ws_pcdata_single |
+                  pugi::parse_declaration | pugi::parse_doctype;
   auto res = x.load_buffer(xml_text.data(), xml_text.size(), opts, pugi::encoding_utf8);
   if (!res) {
     std::size_t line = 1;
@@ -200,11 +240,12 @@ json xml_to_json(const std::string& xml_text, const std::string& source_name) {
       line += xml_text[static_cast<std::size_t>(i)] == '\n';
     throw InputError(source_name + ":" + std::to_string(line) + ": invalid XML: " + res.description());
   }
+  check_prolog(x, xml_text, source_name);
   pugi::xml_node root = x.document_element();
-  if (std::string(root.name()) != kRoot)
-    throw InputError(source_name + ": the root element must be <" + std::string(kRoot) + "> (found <" +
-                     root.name() + ">)");
-  return Reader{xml_text, source_name}.read(root);
+  if (!root) throw InputError(source_name + ": the root element must be <" + std::string(kRoot) + "> (found none)");
+  const Reader reader{xml_text, source_name, root.name() - root.offset_debug()};
+  if (std::string(root.name()) != kRoot) reader.fail(root, "the root element must be <" + std::string(kRoot) + ">");
+  return reader.read(root);
 }
 
 }  // namespace grainlab

@@ -3,16 +3,13 @@
 #include "grainlab/registry.hpp"
 
 #include <algorithm>
-#include <boost/dll/runtime_symbol_info.hpp>
-#include <elf.h>
 
 #include <boost/dll/shared_library.hpp>
-#include <cstring>
-#include <fstream>
 #include <boost/filesystem.hpp>
-#include <cstdlib>
+#include <iostream>
 #include <mutex>
 
+#include "elf_check.hpp"
 #include "grainlab/errors.hpp"
 
 namespace fs = boost::filesystem;
@@ -52,38 +49,13 @@ bool is_plugin_file(const fs::path& p) {
   return f.size() > 13 && f.rfind("libgrainlab_", 0) == 0 && p.extension() == ".so";
 }
 
-// What dlopen would map must lie inside the file: a truncated library (a copy cut short, a
-// full disk) is mapped past its end and the process dies of SIGBUS in the loader with no
-// message. Checked from the ELF headers before any loading: the program headers' segments
-// and the section header table within the file's size.
-std::string elf_problem(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return "cannot be read";
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::uint64_t>(in.tellg());
-  in.seekg(0);
-  Elf64_Ehdr h{};
-  if (size < sizeof h || !in.read(reinterpret_cast<char*>(&h), sizeof h)) return "is too short for an ELF header";
-  if (std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0) return "is not an ELF file";
-  if (h.e_ident[EI_CLASS] != ELFCLASS64) return "is not a 64-bit ELF file";
-  if (h.e_shoff + std::uint64_t(h.e_shnum) * h.e_shentsize > size)
-    return "is truncated (its section table ends at byte " + std::to_string(h.e_shoff + std::uint64_t(h.e_shnum) * h.e_shentsize) +
-           " of " + std::to_string(size) + ")";
-  for (int k = 0; k < h.e_phnum; ++k) {
-    Elf64_Phdr ph{};
-    in.seekg(std::streamoff(h.e_phoff + std::uint64_t(k) * h.e_phentsize));
-    if (!in.read(reinterpret_cast<char*>(&ph), sizeof ph)) return "is truncated (in its program headers)";
-    if (ph.p_type == PT_LOAD && ph.p_offset + ph.p_filesz > size)
-      return "is truncated (a segment ends at byte " + std::to_string(ph.p_offset + ph.p_filesz) + " of " +
-             std::to_string(size) + ")";
-  }
-  return "";
-}
+// Why a file is no usable plugin library: the sentence after its path.
+struct Unloadable {
+  std::string reason;
+};
 
-LoadedPlugin open_plugin(const std::string& path) {
-  fs::path abs = fs::absolute(path);
-  if (auto problem = elf_problem(abs); !problem.empty())
-    throw PluginError("plugin library " + abs.string() + " " + problem + "; rebuild or remove it");
+LoadedPlugin open_plugin(const fs::path& abs) {
+  if (auto problem = detail::elf_problem(abs); !problem.empty()) throw Unloadable{problem + "; rebuild or remove it"};
   // Plugins stay mapped until the process exits: a copy of a PluginInfo (its std::function
   // factory) or a component may outlive the registry that loaded it, and unloading code
   // still referenced crashes far from the cause. So the handle is never closed.
@@ -92,31 +64,26 @@ LoadedPlugin open_plugin(const std::string& path) {
   try {
     lib->load(abs, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
-    throw PluginError("cannot load plugin library " + abs.string() + ": " + e.what());
+    throw Unloadable{std::string("cannot be loaded (") + e.what() + "); rebuild or remove it"};
   }
   // The ABI number first: it is a plain int, safe to read whatever the library was built with.
   if (!lib->has("grainlab_abi"))
-    throw PluginError("plugin library " + abs.string() +
-                      " lacks the symbol 'grainlab_abi' (is GRAINLAB_PLUGIN(...) in its source?)");
+    throw Unloadable{"lacks the symbol 'grainlab_abi' (is GRAINLAB_PLUGIN(...) in its source?)"};
   int abi = lib->get<const int>("grainlab_abi");
   if (abi != kAbiVersion)
-    throw PluginError("plugin library " + abs.string() + " was built for grainlab ABI " +
-                      std::to_string(abi) + " but this grainlab has ABI " + std::to_string(kAbiVersion) +
-                      "; rebuild the plugin against this grainlab");
+    throw Unloadable{"was built for grainlab ABI " + std::to_string(abi) + " but this grainlab has ABI " +
+                     std::to_string(kAbiVersion) + "; rebuild the plugin against this grainlab"};
   if (!lib->has("grainlab_plugin"))
-    throw PluginError("plugin library " + abs.string() +
-                      " lacks the symbol 'grainlab_plugin' (is GRAINLAB_PLUGIN(...) in its source?)");
+    throw Unloadable{"lacks the symbol 'grainlab_plugin' (is GRAINLAB_PLUGIN(...) in its source?)"};
   LoadedPlugin lp;
   try {
     lp.info = lib->get_alias<PluginInfo()>("grainlab_plugin")();
   } catch (const std::exception& e) {
-    throw PluginError("plugin library " + abs.string() + " failed to describe itself: " + e.what());
+    throw Unloadable{std::string("failed to describe itself: ") + e.what()};
   }
-  if (auto problem = name_problem(lp.info.name); !problem.empty())
-    throw PluginError("plugin library " + abs.string() + ": " + problem);
+  if (auto problem = name_problem(lp.info.name); !problem.empty()) throw Unloadable{"declares a bad name: " + problem};
   lp.info.category = lp.info.name.substr(0, lp.info.name.find('/'));
-  if (!lp.info.create)
-    throw PluginError("plugin library " + abs.string() + " (" + lp.info.name + ") has no factory");
+  if (!lp.info.create) throw Unloadable{"(" + lp.info.name + ") has no factory"};
   lp.library = abs.string();
   lp.lib = std::move(lib);
   return lp;
@@ -130,31 +97,20 @@ void add_unique(std::vector<LoadedPlugin>& plugins, LoadedPlugin lp) {
   plugins.push_back(std::move(lp));
 }
 
+// Could the skipped file have held `name`? Its file name libgrainlab_<category>_<name>.so
+// (grainlab_add_plugin's) or libgrainlab_<name>.so.
+bool may_hold(const SkippedLibrary& s, const std::string& name) {
+  const std::string stem = fs::path(s.file).stem().string().substr(std::string("libgrainlab_").size());
+  std::string flat = name;
+  std::replace(flat.begin(), flat.end(), '/', '_');
+  return stem == flat || stem == name.substr(name.find('/') + 1);
+}
+
 }  // namespace
 
 const std::vector<std::string>& Registry::categories() {
   static const std::vector<std::string> c = {"contact", "drag", "fluid", "servo", "sink", "generator"};
   return c;
-}
-
-std::vector<std::string> Registry::default_search_paths() {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("GRAINLAB_PLUGIN_PATH")) {
-    std::string s = env;
-    std::size_t start = 0;
-    while (start <= s.size()) {
-      std::size_t end = s.find(':', start);
-      if (end == std::string::npos) end = s.size();
-      if (end > start) dirs.push_back(s.substr(start, end - start));
-      start = end + 1;
-    }
-  }
-  dirs.push_back(GRAINLAB_BUILD_PLUGIN_DIR);
-  dirs.push_back(GRAINLAB_INSTALL_PLUGIN_DIR);
-  boost::system::error_code ec;
-  auto exe = boost::dll::program_location(ec);
-  if (!ec) dirs.push_back((exe.parent_path().parent_path() / "lib" / "grainlab" / "plugins").string());
-  return dirs;
 }
 
 void Registry::scan(const std::vector<std::string>& dirs) {
@@ -176,7 +132,14 @@ void Registry::scan(const std::vector<std::string>& dirs) {
     std::vector<std::string> from_earlier_dirs;
     for (auto& p : plugins_) from_earlier_dirs.push_back(p.info.name);
     for (auto& f : files) {
-      LoadedPlugin lp = open_plugin(f.string());
+      LoadedPlugin lp;
+      try {
+        lp = open_plugin(f);
+      } catch (const Unloadable& u) {  // skipped: an error only for an experiment that needs it
+        skipped_.push_back({f.string(), u.reason});
+        std::cerr << "warning: skipping plugin library " << f.string() << ": it " << u.reason << "\n";
+        continue;
+      }
       if (std::find(from_earlier_dirs.begin(), from_earlier_dirs.end(), lp.info.name) !=
           from_earlier_dirs.end())
         continue;  // shadowed
@@ -185,7 +148,14 @@ void Registry::scan(const std::vector<std::string>& dirs) {
   }
 }
 
-void Registry::load_library(const std::string& path) { add_unique(plugins_, open_plugin(path)); }
+void Registry::load_library(const std::string& path) {
+  const fs::path abs = fs::absolute(path);
+  try {
+    add_unique(plugins_, open_plugin(abs));
+  } catch (const Unloadable& u) {  // asked for by name: an error at once
+    throw PluginError("plugin library " + abs.string() + " " + u.reason);
+  }
+}
 
 bool Registry::has(const std::string& name) const {
   for (auto& p : plugins_)
@@ -197,10 +167,16 @@ const LoadedPlugin& Registry::get(const std::string& name) const {
   for (auto& p : plugins_)
     if (p.info.name == name) return p;
   if (auto problem = name_problem(name); !problem.empty()) throw PluginError(problem);
+  for (auto& s : skipped_)
+    if (may_hold(s, name))
+      throw PluginError("plugin '" + name + "' is unavailable: its library " + s.file + " was skipped: it " + s.reason);
   std::string cat = name.substr(0, name.find('/'));
   std::vector<std::string> known;
   for (auto* p : category(cat)) known.push_back(p->info.name);
-  throw PluginError("unknown plugin '" + name + "'; known " + cat + " plugins: " + list_or_none(known));
+  std::string skipped;
+  for (auto& s : skipped_) skipped += (skipped.empty() ? "" : "; ") + s.file + " " + s.reason;
+  throw PluginError("unknown plugin '" + name + "'; known " + cat + " plugins: " + list_or_none(known) +
+                    (skipped.empty() ? "" : " (skipped, unloadable: " + skipped + ")"));
 }
 
 std::vector<const LoadedPlugin*> Registry::all() const {
@@ -218,7 +194,13 @@ std::vector<const LoadedPlugin*> Registry::category(const std::string& c) const 
 }
 
 std::unique_ptr<Component> Registry::create(const std::string& name) const {
-  auto c = get(name).info.create();
+  const LoadedPlugin& lp = get(name);
+  std::unique_ptr<Component> c;
+  try {
+    c = lp.info.create();
+  } catch (const std::exception& e) {  // a throwing constructor: say whose
+    throw PluginError(name + ": " + e.what() + " (creating the component, " + lp.library + ")");
+  }
   if (!c) throw PluginError("plugin '" + name + "' (" + get(name).library + ") returned no component");
   return c;
 }

@@ -136,13 +136,17 @@ json read_checkpoint(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path + ": cannot open checkpoint");
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), {});
+  return parse_checkpoint(bytes, path);
+}
+
+json parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::string& path) {
   json j;
   try {
     j = json::from_cbor(bytes);
   } catch (const std::exception& e) {
     throw InputError(path + ": not a grainlab checkpoint (" + e.what() + ")");
   }
-  if (j.value("format", "") != "grainlab-checkpoint-1")
+  if (!j.is_object() || !j.contains("format") || j["format"] != "grainlab-checkpoint-1")
     throw InputError(path + ": not a grainlab checkpoint (format tag missing)");
   return j;
 }

@@ -1,7 +1,9 @@
 #pragma once
 // Checkpoints: the whole state at a stage end (or on request), CBOR-encoded, written
 // atomically. Resuming rebuilds the scene from the graph stored inside, then this state.
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "grainlab/params.hpp"
 #include "grainlab/state.hpp"
@@ -23,6 +25,12 @@ struct Checkpoint {
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);
 json read_checkpoint(const std::string& path);
+// The checkpoint in `bytes` (CBOR with the format tag), `name` for messages.
+json parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::string& name);
 void restore_state(const json& checkpoint, SimState& s);
+// Throws InputError unless everything else --resume reads is there with its type and size
+// (checkpoint_check.cpp); call after restore_state (which checks the particles and walls).
+void check_resume_fields(const json& checkpoint, std::size_t stage_count, std::size_t particles,
+                         std::size_t wall_count, std::size_t phases);
 
 }  // namespace grainlab::detail

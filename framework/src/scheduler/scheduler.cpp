@@ -104,7 +104,7 @@ void schedule_from(const json& j, std::vector<Instance>& inst) {
     if (!j.contains(c.id)) continue;
     const json& e = j.at(c.id);
     c.interval.last = e.at("last").get<double>();
-    for (std::size_t p = 0; p < kPhases; ++p) c.phase_interval[p].last = e.at("phase_last")[p].get<double>();
+    for (std::size_t p = 0; p < kPhases; ++p) c.phase_interval[p].last = e.at("phase_last").at(p).get<double>();
     c.coupled_at = e.at("coupled_at").get<double>();
   }
 }
@@ -284,7 +284,15 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     };
     su.log = [&, id = c.id](const std::string& m) { log(id + ": " + m); };
     s.metrics.set_writer(c.id);
-    c.obj->setup(su);
+    try {
+      c.obj->setup(su);
+    } catch (const InputError&) {
+      throw;  // its messages name the JSON pointer already
+    } catch (const PluginError&) {
+      throw;
+    } catch (const std::exception& e) {  // say whose setup failed: "contact/xyz: ..."
+      throw RunError(c.plugin + ": " + e.what() + " (setting up component '" + c.id + "')");
+    }
   }
 
   // Resume: the state of a checkpoint, and the stage to continue with.
@@ -294,6 +302,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
   if (!opt.resume.empty()) {
     resume_ckpt = detail::read_checkpoint(opt.resume);
     detail::restore_state(resume_ckpt, s);
+    detail::check_resume_fields(resume_ckpt, doc.at("stages").size(), s.particles.size(), s.walls.list.size(), kPhases);
     first_stage = resume_ckpt.at("next_stage").get<std::size_t>();
     resume_mid_stage = resume_ckpt.value("mid_stage", false);
     const json& cs = resume_ckpt.at("components");
@@ -613,8 +622,21 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       throw InputError("/dem/dt: not given, and stage '" + s.stage + "' (" + sptr +
                        ") has no contact model to take the critical time step from; give "
                        "/dem/dt or add the contact models to the stage");
+    // A metric the end condition reads must be published: a misspelled name never fires.
+    auto check_published = [&] {
+      for (const auto& [name, where] : cond.metrics)
+        if (!s.metrics.count(name)) {
+          std::string have;
+          for (const auto& kv : s.metrics) have += (have.empty() ? "" : ", ") + kv.first;
+          throw InputError(where + ": no component of stage '" + s.stage + "' has published the metric '" + name +
+                           "' in " + std::to_string(s.stage_step) + " steps; published: " + have +
+                           " (docs/results.md, \"Metrics\")");
+        }
+    };
     while (!cond.done(s, s.time - stage_t0)) {
       if (max_steps >= 0 && s.stage_step >= max_steps) {
+        // max_steps before the grace below: an unpublished metric is still the cause
+        if (s.stage_step > 0) check_published();
         if (continue_at_max) {
           log("stage '" + s.stage + "' reached max_steps before " + cond.text + "; continuing");
           break;
@@ -627,15 +649,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       stepper.step();
       // A metric the end condition reads must be published by then: the sinks that
       // publish at intervals have had kMetricGrace steps (a misspelled name never fires).
-      if (s.stage_step == kMetricGrace)
-        for (const auto& [name, where] : cond.metrics)
-          if (!s.metrics.count(name)) {
-            std::string have;
-            for (const auto& kv : s.metrics) have += (have.empty() ? "" : ", ") + kv.first;
-            throw InputError(where + ": no component of stage '" + s.stage + "' has published the metric '" + name +
-                             "' in " + std::to_string(s.stage_step) + " steps; published: " + have +
-                             " (docs/results.md, \"Metrics\")");
-          }
+      if (s.stage_step == kMetricGrace) check_published();
       if (snap_every > 0 && s.step % snap_every == 0) rec.snapshot(s, s.stage);
       if (flush_every > 0 && s.step % flush_every == 0) rec.flush();
       progress.update(cond.progress(s, s.time - stage_t0), s.step);

@@ -1,0 +1,7 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!DOCTYPE grainlab [
+  <!ENTITY name "corpus">
+]>
+<grainlab>
+  <experiment>&name;</experiment>
+</grainlab>

@@ -1,0 +1,74 @@
+// What --resume reads from a checkpoint besides the particles is checked before use
+// (check_resume_fields): each damage is an InputError naming the key. Before, a wall
+// contact naming a wall past the scene, a schedule with fewer phases or saved neighbour-
+// list positions of the wrong length were used as they were (reads and writes past the
+// end), and a next_stage of the wrong type was "run failed" (exit 1).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <grainlab/component.hpp>
+#include <grainlab/errors.hpp>
+#include <grainlab/state.hpp>
+
+#include "checkpoint.hpp"
+
+using grainlab::json;
+
+namespace {
+// A real mid-stage checkpoint of a 300-grain scene in a cuboid (tests/fuzz/seeds).
+json seed() {
+  std::ifstream in(GRAINLAB_SOURCE_DIR "/tests/fuzz/seeds/checkpoint/mid_stage_contacts.cbor", std::ios::binary);
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+  return grainlab::detail::parse_checkpoint(bytes, "seed.cbor");
+}
+
+// "" when the checkpoint passes, else the InputError's message.
+std::string problem(const json& j) {
+  grainlab::SimState s;
+  s.materials.names = {"sand"};
+  s.walls.list.resize(6);
+  try {
+    grainlab::detail::restore_state(j, s);
+    grainlab::detail::check_resume_fields(j, 2, s.particles.size(), s.walls.list.size(), grainlab::kPhases);
+  } catch (const grainlab::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+#define EXPECT_HAS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+}  // namespace
+
+TEST(CheckpointChecks, ARealCheckpointPasses) {
+  const json j = seed();
+  ASSERT_FALSE(j.at("history").at("pw").at("keys").empty());  // the seed has wall contacts
+  EXPECT_EQ(problem(j), "");
+}
+
+TEST(CheckpointChecks, EachDamageIsNamed) {
+  json j = seed();
+  j["next_stage"] = "one";
+  EXPECT_HAS(problem(j), "checkpoint: next_stage is not a whole number >= 0; the file is damaged");
+  j = seed();
+  j["next_stage"] = 7;
+  EXPECT_HAS(problem(j), "checkpoint: next_stage = 7 is past the experiment's 2 stages");
+  j = seed();
+  j["history"]["pw"]["keys"][0] = (std::uint64_t(1) << 32) | 99;  // wall 99 of 6
+  EXPECT_HAS(problem(j), "checkpoint: history/pw/keys names wall 99 of 6");
+  j = seed();
+  j["history"]["pp"]["history"][0].push_back(1.0);
+  EXPECT_HAS(problem(j), "checkpoint: history/pp/history/0 does not hold one value per contact");
+  j = seed();
+  j["schedule"].begin().value()["phase_last"] = json::array({0.0});
+  EXPECT_HAS(problem(j), "phase_last does not hold 6 values");
+  j = seed();
+  j["history"]["build"]["y0"] = json::array({0.0});
+  EXPECT_HAS(problem(j), "checkpoint: history/build/y0 does not hold one value per particle");
+  j = seed();
+  j.erase("components");
+  EXPECT_HAS(problem(j), "checkpoint: components is missing");
+  j = seed();
+  j["mid_stage"] = true;
+  j["stage_t0"] = "later";
+  EXPECT_HAS(problem(j), "checkpoint: stage_t0 is not a finite number");
+}
