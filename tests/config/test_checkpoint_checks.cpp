@@ -67,6 +67,20 @@ TEST(CheckpointChecks, EachDamageIsNamed) {
   j = seed();
   j.erase("components");
   EXPECT_HAS(problem(j), "checkpoint: components is missing");
+  // Found with fuzz_checkpoint's sanitizers: a float where an integer is read was cast
+  // (undefined behaviour for 1e30), a field of 2^61 components was allocated (length_error).
+  j = seed();
+  j["particles"]["material"][0] = 1e10;
+  EXPECT_HAS(problem(j), "checkpoint: particles/material[0] = 10000000000.0 is not a whole number in [0, 65535]");
+  j = seed();
+  j["particles"]["id"][0] = 1e30;
+  EXPECT_HAS(problem(j), "checkpoint: particles/id[0] = 1e+30 is not a whole number");
+  j = seed();
+  j["step"] = 1e300;
+  EXPECT_HAS(problem(j), "checkpoint: step = 1e+300 is not a whole number");
+  j = seed();
+  j["particles"]["fields"] = json::array({{{"name", "f"}, {"components", std::uint64_t(1) << 61}, {"data", json::binary({})}}});
+  EXPECT_HAS(problem(j), "checkpoint: particles/fields/f/components = 2305843009213693952 is not a whole number in [1, 64]");
   j = seed();
   j["mid_stage"] = true;
   j["stage_t0"] = "later";

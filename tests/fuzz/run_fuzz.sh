@@ -32,11 +32,14 @@ for t in document checkpoint; do
   [ -f "$src/tests/fuzz/$t.dict" ] && dict=(-dict="$src/tests/fuzz/$t.dict")
   echo "== fuzz_$t for $secs s (log: $build/fuzz_$t.log)"
   set +e
-  "$build/tests/fuzz/fuzz_$t" -max_total_time="$secs" -timeout=20 -rss_limit_mb=4096 -print_final_stats=1 \
+  # -fork=1 with -ignore_*: keep fuzzing after a finding, so one run reports them all
+  "$build/tests/fuzz/fuzz_$t" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
+    -max_total_time="$secs" -timeout=20 -rss_limit_mb=4096 \
     -artifact_prefix="$findings/" "${dict[@]}" "$corpus" "$src/tests/fuzz/seeds/$t" > "$build/fuzz_$t.log" 2>&1
   rc=$?
   set -e
-  grep -E "^Done|stat::number_of_executed_units|stat::peak_rss_mb|ERROR|SUMMARY" "$build/fuzz_$t.log" || true
+  grep -E "^#[0-9]+" "$build/fuzz_$t.log" | tail -1 || true  # executions, coverage, corpus at the end
+  grep -E "^(==[0-9]+==ERROR|SUMMARY|.*runtime error)" "$build/fuzz_$t.log" | sort | uniq -c || true
   if [ $rc -ne 0 ] || [ -n "$(ls -A "$findings")" ]; then
     echo "fuzz_$t: FINDINGS in $findings (exit $rc)"
     status=1

@@ -2,6 +2,8 @@
 // type crosses the boundary, then reads each library's PluginInfo.
 #include "grainlab/registry.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 
 #include <boost/dll/shared_library.hpp>
@@ -56,16 +58,17 @@ struct Unloadable {
 
 LoadedPlugin open_plugin(const fs::path& abs) {
   if (auto problem = detail::elf_problem(abs); !problem.empty()) throw Unloadable{problem + "; rebuild or remove it"};
-  // Plugins stay mapped until the process exits: a copy of a PluginInfo (its std::function
-  // factory) or a component may outlive the registry that loaded it, and unloading code
-  // still referenced crashes far from the cause. So the handle is never closed.
-  std::shared_ptr<boost::dll::shared_library> lib(new boost::dll::shared_library(),
-                                                  [](boost::dll::shared_library*) {});
+  auto lib = std::make_shared<boost::dll::shared_library>();
   try {
     lib->load(abs, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
   } catch (const std::exception& e) {
     throw Unloadable{std::string("cannot be loaded (") + e.what() + "); rebuild or remove it"};
   }
+  // Plugins stay mapped until the process exits: a copy of a PluginInfo (its std::function
+  // factory) or a component may outlive the registry that loaded it, and unloading code
+  // still referenced crashes far from the cause. RTLD_NODELETE keeps the library mapped
+  // when the handle is closed (a handle object never freed was a leak LeakSanitizer found).
+  ::dlopen(abs.c_str(), RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
   // The ABI number first: it is a plain int, safe to read whatever the library was built with.
   if (!lib->has("grainlab_abi"))
     throw Unloadable{"lacks the symbol 'grainlab_abi' (is GRAINLAB_PLUGIN(...) in its source?)"};

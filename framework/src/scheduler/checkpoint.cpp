@@ -33,12 +33,33 @@ static json fields_json(const Particles& P) {
   return out;
 }
 
+// A whole number in [lo, hi] at j[key] (or each element of that array), checked before any
+// get<integer>(): nlohmann casts a float to the integer type, which is undefined behaviour
+// for 1e30 (UBSan, on inputs made for fuzz_checkpoint), and a huge count was allocated.
+static void check_whole(const json& v, const std::string& key, double lo, double hi) {
+  const auto ok = [&](const json& x) {
+    return x.is_number_integer() && double(x.get<json::number_float_t>()) >= lo &&
+           double(x.get<json::number_float_t>()) <= hi;
+  };
+  if (v.is_array()) {
+    for (std::size_t a = 0; a < v.size(); ++a)
+      if (!ok(v[a]))
+        throw InputError("checkpoint: " + key + "[" + std::to_string(a) + "] = " + v[a].dump() +
+                         " is not a whole number in [" + number_text(lo) + ", " + number_text(hi) +
+                         "]; the file is damaged");
+  } else if (!ok(v)) {
+    throw InputError("checkpoint: " + key + " = " + v.dump() + " is not a whole number in [" + number_text(lo) +
+                     ", " + number_text(hi) + "]; the file is damaged");
+  }
+}
+
 // Fields a component created before the resume and the checkpoint lacks start at zero.
 static void fields_from(const json& j, Particles& P) {
   for (auto& f : P.fields)
     for (auto& c : f.columns) c.assign(P.size(), 0.0);
   for (const auto& f : j) {
     const std::string name = f.at("name").get<std::string>();
+    check_whole(f.at("components"), "particles/fields/" + name + "/components", 1, 64);  // a vector, a tensor
     const std::size_t nc = f.at("components").get<std::size_t>();
     const auto& bytes = f.at("data").get_binary();
     if (bytes.size() != nc * P.size() * sizeof(double))
@@ -61,6 +82,8 @@ static json particles_json(const Particles& P) {
 }
 
 static void particles_from(const json& j, Particles& P) {
+  check_whole(j.at("id"), "particles/id", -9.2e18, 9.2e18);
+  check_whole(j.at("material"), "particles/material", 0, 65535);
   P.id = j.at("id").get<std::vector<std::int64_t>>();
   auto get = [&](const char* k, std::vector<double>& v) { v = j.at(k).get<std::vector<double>>(); };
   get("x", P.x); get("y", P.y); get("z", P.z);
@@ -175,6 +198,7 @@ void restore_state_checked(const json& j, SimState& s) {
   }
   s.time = j.at("time").get<double>();
   if (j.contains("dt")) s.dt = j.at("dt").get<double>();
+  check_whole(j.at("step"), "step", 0, 9.2e18);
   s.step = j.at("step").get<std::int64_t>();
   s.metrics.assign(j.at("metrics").get<std::map<std::string, double>>());
 }
