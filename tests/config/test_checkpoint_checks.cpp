@@ -86,3 +86,17 @@ TEST(CheckpointChecks, EachDamageIsNamed) {
   j["stage_t0"] = "later";
   EXPECT_HAS(problem(j), "checkpoint: stage_t0 is not a finite number");
 }
+
+// Found by fuzz_checkpoint (ASan: stack-overflow): nlohmann's CBOR reader recursed once per
+// nested array, so a small file nested all the way down overflowed the stack.
+TEST(CheckpointChecks, DeeplyNestedCborIsRefused) {
+  std::vector<std::uint8_t> bytes(100000, 0x81);  // an array of one array of one array ...
+  bytes.push_back(0xF6);                          // ... of null
+  try {
+    grainlab::detail::parse_checkpoint(bytes, "deep.cbor");
+    FAIL();
+  } catch (const grainlab::InputError& e) {
+    EXPECT_HAS(e.what(), "deep.cbor: not a grainlab checkpoint (nested more than 512 levels deep)");
+  }
+  EXPECT_EQ(problem(seed()), "");  // a real checkpoint still reads
+}

@@ -165,7 +165,9 @@ json read_checkpoint(const std::string& path) {
 json parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::string& path) {
   json j;
   try {
-    j = json::from_cbor(bytes);
+    j = cbor_to_json(bytes, path);
+  } catch (const InputError&) {
+    throw;
   } catch (const std::exception& e) {
     throw InputError(path + ": not a grainlab checkpoint (" + e.what() + ")");
   }

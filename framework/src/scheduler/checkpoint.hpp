@@ -25,6 +25,8 @@ struct Checkpoint {
 
 void write_checkpoint(const std::string& path, const Checkpoint& c);
 json read_checkpoint(const std::string& path);
+// CBOR as json::from_cbor reads it, with nesting bounded (cbor_reader.cpp).
+json cbor_to_json(const std::vector<std::uint8_t>& bytes, const std::string& name);
 // The checkpoint in `bytes` (CBOR with the format tag), `name` for messages.
 json parse_checkpoint(const std::vector<std::uint8_t>& bytes, const std::string& name);
 void restore_state(const json& checkpoint, SimState& s);
