@@ -4,8 +4,9 @@
 # Configures a clang build (-DGRAINLAB_FUZZ=ON) in its own folder, builds the two targets and
 # the plugins the seeds use, then runs each on a working corpus (<build>/corpus/<target>,
 # grown from tests/fuzz/seeds/<target>). A finding is written to <build>/findings/<target>/
-# and makes the script exit 1: minimise it (-minimize_crash=1), fix the code, and commit the
-# reproducer to tests/fuzz/seeds/<target>/ so the replay test (ctest -R fuzz_) keeps it fixed.
+# (emptied at the start of each run) and makes the script exit 1: minimise it
+# (-minimize_crash=1), fix the code, and commit the reproducer to tests/fuzz/seeds/<target>/
+# so the replay test (ctest -R fuzz_) keeps it fixed.
 set -euo pipefail
 src=$(cd "$(dirname "$0")/../.." && pwd)
 secs=${1:-60}
@@ -20,13 +21,14 @@ cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINLAB_FUZZ=ON
 # plugins to the validation, which is still checked.)
 plugins=(grainlab_contact_hertz_mindlin grainlab_generator_random_loose grainlab_sink_time_series)
 echo "== build fuzz_document fuzz_checkpoint ${plugins[*]}"
-cmake --build "$build" -j2 --target fuzz_document fuzz_checkpoint "${plugins[@]}" > "$build/build.log"
+cmake --build "$build" -j2 --target fuzz_document fuzz_checkpoint "${plugins[@]}" > "$build/build.log" 2>&1
 export GRAINLAB_PLUGIN_PATH=$build/lib/grainlab/plugins
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 status=0
 for t in document checkpoint; do
   corpus=$build/corpus/$t findings=$build/findings/$t
+  rm -rf "$findings"  # this run's findings only (commit earlier ones as reproducers first)
   mkdir -p "$corpus" "$findings"
   dict=()
   [ -f "$src/tests/fuzz/$t.dict" ] && dict=(-dict="$src/tests/fuzz/$t.dict")

@@ -69,7 +69,10 @@ json parse_json_text(const std::string& text, const std::string& path) {
   auto cb = [&](int, json::parse_event_t ev, json& parsed) {
     switch (ev) {
       case json::parse_event_t::object_start: frames.push_back({}); break;
-      case json::parse_event_t::array_start: frames.push_back({true}); break;
+      case json::parse_event_t::array_start:
+        frames.emplace_back();
+        frames.back().array = true;
+        break;
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:
         if (!frames.empty()) frames.pop_back();
