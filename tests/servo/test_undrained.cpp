@@ -39,6 +39,10 @@ Undrained shear(const std::string& fluid_plugin, double b, double eps_end,
   r.fluid = f;
   fluid->stage_begin(s);
   servo->stage_begin(s);
+  // The scheduler's stage-start coupling (dt = 0), after every stage_begin and before the
+  // first step: fluid/constant_volume once counted it as a step the servo had not
+  // reported, and a run stopped at its first step ("no servo enforces the constant volume")
+  f->advance(s, 0.0);
   Undrained out;
   long n = 0, nb = 0, nd = 0, flips = 0;
   double u_prev = s.pore_pressure(), du_prev = 0;

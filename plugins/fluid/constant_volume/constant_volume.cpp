@@ -45,11 +45,17 @@ class ConstantVolume : public FluidSolver {
     publish(s);
   }
 
-  void advance(SimState& s, double) override {
+  void advance(SimState& s, double dt) override {
+    // The stage-start coupling (dt = 0) comes after every stage_begin, the servos' included,
+    // and before any step: it is not one of the steps a servo reports after.
+    if (dt == 0) {
+      publish(s);
+      return;
+    }
     // The servo reports u after every step; two advances without a report: nobody holds V.
     if (advances_ > 0 && !reported_)
-      throw RunError(ptr_ + ": fluid/constant_volume in stage '" + s.stage + "' but no servo "
-                     "enforces the constant volume (add servo/true_triaxial or "
+      throw RunError(ptr_ + ": fluid/constant_volume in stage '" + s.stage + "' at step " + std::to_string(s.step) +
+                     " but no servo enforces the constant volume (add servo/true_triaxial or "
                      "servo/constant_p to the stage, or use fluid/lumped_undrained)");
     ++advances_;
     reported_ = false;
