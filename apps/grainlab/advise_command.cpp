@@ -96,6 +96,10 @@ int run_advise_command(const AdviseArgs& a, const Registry& reg) {
   opt.quiet = true;
   opt.resume = a.resume;
   opt.probe_only = true;
+  // A probe asks "what if": judging a changed document on a checkpoint's state (another dt
+  // or model from the consolidated packing) is its purpose, so changes are accepted, with
+  // a warning naming each.
+  opt.allow_changes = true;
   std::vector<StageProbe> probes;
   opt.on_probe = [&](const StageProbe& p) { probes.push_back(p); };
   try {

@@ -1,5 +1,6 @@
 // grainlab: the command line. Exit codes: 0 success, 2 bad input (InputError, PluginError,
-// bad arguments), 1 run failure (RunError or anything else). See docs/cli.md.
+// bad arguments), 1 run failure (RunError or anything else), 3 results or a checkpoint
+// could not be written (OutputError: disk full, quota, file size limit). See docs/cli.md.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -90,6 +91,14 @@ int main(int argc, char** argv) {
   run->add_option("--set,-s", sets, "override a value: /json/pointer=value (repeatable)");
   run->add_option("--threads,-j", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::NonNegativeNumber);
   run->add_option("--resume", resume, "checkpoint file to resume from");
+  std::vector<std::string> allow_changed;
+  bool allow_changes = false;
+  run->add_option("--allow-changed", allow_changed,
+                  "with --resume: accept a deliberate change of the physics at or below this JSON pointer "
+                  "(repeatable), e.g. /dem/dt or /components/2")
+      ->allow_extra_args(false);
+  run->add_flag("--allow-changes", allow_changes,
+                "with --resume: accept any change of the physics from the checkpoint's experiment");
   std::vector<std::int64_t> checkpoint_at;
   run->add_option("--checkpoint-at", checkpoint_at,
                   "write a mid-stage checkpoint at these run steps (also: kill -USR1 <pid>)");
@@ -143,6 +152,11 @@ int main(int argc, char** argv) {
       opt.out_dir = out_dir;
       opt.threads = threads;
       opt.resume = resume;
+      opt.allow_changed = allow_changed;
+      opt.allow_changes = allow_changes;
+      if ((!allow_changed.empty() || allow_changes) && resume.empty())
+        throw InputError("--allow-changed and --allow-changes go with --resume CHECKPOINT: a fresh run has "
+                         "nothing to compare with");
       opt.checkpoint_at_steps = checkpoint_at;
       opt.quiet = quiet;
       run_experiment(doc, reg, opt);
@@ -193,6 +207,9 @@ int main(int argc, char** argv) {
   } catch (const PluginError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
+  } catch (const OutputError& e) {  // disk full, quota, file size limit: exit 3
+    std::cerr << "run failed: " << e.what() << "\n";
+    return 3;
   } catch (const RunError& e) {
     std::cerr << "run failed: " << e.what() << "\n";
     return 1;

@@ -38,6 +38,29 @@ json read_json_or_null(const fs::path& path) {
 
 std::string utc_now() { return utc_time_text(); }
 
+namespace {
+
+// Where a variant's axes change its document (a pointer, a component, one of its params):
+// a variant resuming from the shared stages' checkpoint passes them as --allow-changed,
+// since these changes are the point of the sweep, and any other change of physics is still
+// refused (docs/sweeps.md).
+json changed_pointers(const Sweep& sw, const json& doc) {
+  json out = json::array();
+  for (const auto& ax : sw.axes) {
+    if (!ax.pointer.empty()) {
+      out.push_back(ax.pointer);
+      continue;
+    }
+    const json& cs = doc.at("components");
+    for (std::size_t k = 0; k < cs.size(); ++k)
+      if (cs[k].value("id", "") == ax.component)
+        out.push_back("/components/" + std::to_string(k) + (ax.param.empty() ? "" : "/params/" + ax.param));
+  }
+  return out;
+}
+
+}  // namespace
+
 json write_sweep_folder(const fs::path& dir, const Sweep& sw, const std::string& base_file) {
   fs::create_directories(dir);
   const json old = read_json_or_null(dir / "sweep.json");
@@ -52,7 +75,8 @@ json write_sweep_folder(const fs::path& dir, const Sweep& sw, const std::string&
     json changes = json::object();
     for (auto& [axis, label] : v.changes) changes[axis] = label;
     m["variants"].push_back({{"index", v.index}, {"label", v.label}, {"folder", v.folder},
-                             {"changes", changes}, {"doc_hash", v.doc_hash}});
+                             {"changes", changes}, {"doc_hash", v.doc_hash},
+                             {"allow_changed", changed_pointers(sw, v.doc)}});
     const fs::path f = dir / v.folder;
     fs::create_directories(f);
     write_json_atomic(f / "experiment.json", v.doc);

@@ -72,6 +72,10 @@ Running start(const json& entry, const RunnerOptions& opt) {
   if (!opt.resume.empty() && entry.value("index", 0) >= 0) {
     args.push_back("--resume");
     args.push_back(opt.resume.string());
+    for (const auto& p : entry.value("allow_changed", json::array())) {
+      args.push_back("--allow-changed");
+      args.push_back(p.get<std::string>());
+    }
   }
   std::vector<char*> cargs;
   for (auto& a : args) cargs.push_back(a.data());

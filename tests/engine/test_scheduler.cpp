@@ -6,6 +6,9 @@
 #include <array>
 #include <iostream>
 #include <map>
+#include <cmath>
+#include <cstring>
+#include <sstream>
 
 #include "../../framework/src/scheduler/checkpoint.hpp"
 #include "../../framework/src/scheduler/end_condition.hpp"
@@ -354,4 +357,66 @@ TEST(Scheduler, DamagedCheckpointsAreRefusedBeforeUse) {
   j["particles"]["id"][1] = j["particles"]["id"][0];
   EXPECT_NE(resume_with(j).find("duplicate id"), std::string::npos);
   EXPECT_EQ(resume_with(good), "");  // the same file untouched resumes
+}
+
+namespace {
+
+// Every column of /series/<group> of two results files, bit for bit (NaN equal to NaN).
+void expect_same_series(const fs::path& a, const fs::path& b, const std::string& group) {
+  rt::File fa((a / "results.h5").string()), fb((b / "results.h5").string());
+  const std::string cols = rt::attr_string(fa.id, "/series/" + group, "columns");
+  ASSERT_EQ(cols, rt::attr_string(fb.id, "/series/" + group, "columns")) << group;
+  std::stringstream ss(cols);
+  for (std::string c; std::getline(ss, c, ',');) {
+    const auto va = rt::read<double>(fa.id, "/series/" + group + "/" + c);
+    const auto vb = rt::read<double>(fb.id, "/series/" + group + "/" + c);
+    ASSERT_EQ(va.size(), vb.size()) << group << "/" << c << ": rows";
+    std::size_t differ = 0, first = va.size();
+    for (std::size_t k = 0; k < va.size(); ++k)
+      if (std::memcmp(&va[k], &vb[k], sizeof(double)) != 0) {
+        ++differ;
+        first = std::min(first, k);
+      }
+    EXPECT_EQ(differ, 0u) << group << "/" << c << ": rows differing, the first " << first << " ("
+                          << (first < va.size() ? va[first] : 0.0) << " vs " << (first < vb.size() ? vb[first] : 0.0)
+                          << ")";
+  }
+}
+
+}  // namespace
+
+// A checkpoint inside a stage at a step that is no multiple of the sinks' intervals, with
+// walls moving under a servo (rebuilds from wall travel, spatial sorts between), a sink on
+// steps and one on a metric: the resumed run ends bitwise where the uninterrupted one does
+// (positions, velocities, spins), and every recorded row (steps and values) is the same.
+TEST(Scheduler, MidStageResumeIsBitIdenticalWithSinksInPhase) {
+  json doc = small_doc();
+  doc["dem"]["sort_every"] = 3;
+  doc["components"].push_back({{"id", "press"}, {"plugin", "servo/strain_rate"},
+                               {"params", {{"rates", {20, 20, 40}}}}});
+  doc["components"].push_back({{"id", "series"}, {"plugin", "sink/time_series"}, {"every", {{"steps", 70}}},
+                               {"params", {{"metrics", "kinetic_energy, contacts, wall_force_*"}}}});
+  doc["components"].push_back({{"id", "fabric"}, {"plugin", "sink/fabric_anisotropy"},
+                               {"every", {{"metric", "kinetic_energy"}, {"delta", 1e-9}}}});
+  doc["stages"] = json::array(
+      {doc["stages"][0],
+       {{"name", "press"}, {"components", {"hertz", "rolling", "press", "macro", "series", "fabric"}},
+        {"until", {{"steps", 2600}}}}});
+  const std::int64_t kMid = 3000 + 1237;  // no multiple of 100 or 70
+  const auto full = tmpdir("phase_full");
+  run(doc, full.string(), "", {kMid});
+  const auto part = tmpdir("phase_part");
+  fs::create_directories(part);
+  fs::copy_file(full / "results.h5", part / "results.h5");
+  run(doc, part.string(), (full / ("checkpoint_step" + std::to_string(kMid) + ".cbor")).string());
+  const auto a = detail::read_checkpoint((full / "checkpoint_1_press.cbor").string());
+  const auto b = detail::read_checkpoint((part / "checkpoint_1_press.cbor").string());
+  ASSERT_GT(a.at("metrics").at("contacts").get<double>(), 100.0);  // a dense, loaded packing
+  EXPECT_EQ(a.at("step"), b.at("step"));
+  expect_same_particles(a, b);
+  for (const char* g : {"macro", "series", "fabric"}) expect_same_series(full, part, g);
+  rt::File f((part / "results.h5").string());
+  const auto steps = rt::read<double>(f.id, "/series/series/step");
+  ASSERT_GT(steps.size(), 30u);
+  for (double st : steps) EXPECT_TRUE(st == 5600 || std::fmod(st - 3000, 70) == 0) << st;  // in phase
 }

@@ -20,6 +20,11 @@ struct InputError : std::runtime_error {
 struct RunError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// Results or a checkpoint could not be written (disk full, quota, file size limit: exit
+// code 3): what was written before stays readable; free space and resume.
+struct OutputError : RunError {
+  using RunError::RunError;
+};
 // A plugin that cannot be loaded (missing symbol, ABI mismatch, duplicate, unknown name).
 struct PluginError : std::runtime_error {
   using std::runtime_error::runtime_error;

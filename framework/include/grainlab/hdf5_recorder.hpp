@@ -12,6 +12,14 @@ namespace grainlab {
 
 struct SimState;
 
+// Who wrote an existing results.h5: /meta's run_id (a random id given when the file was
+// created, kept by every resume into it) and the experiment's name ("" where absent).
+struct ResultsIdentity {
+  std::string run_id;
+  std::string experiment;
+};
+ResultsIdentity read_results_identity(const std::string& file);
+
 class Hdf5Recorder : public Recorder {
  public:
   // Creates (truncates) <dir>/results.h5; `append` reopens an existing file (restart).
@@ -35,6 +43,8 @@ class Hdf5Recorder : public Recorder {
   // s.fluid); also rewrites <dir>/snapshots.xdmf listing every snapshot as a time step.
   void snapshot(const SimState& s, const std::string& label);
   std::string path() const;
+  // /meta/run_id of this file (checkpoints carry it: a resume refuses another run's file).
+  std::string run_id() const;
 
   // Rows recorded so far in /series/<group> (in the file or buffered); 0 if absent.
   std::size_t series_rows(const std::string& group);

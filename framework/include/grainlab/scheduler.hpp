@@ -29,6 +29,11 @@ struct RunOptions {
   std::string out_dir = "out";
   int threads = 0;             // 0: OpenMP default
   std::string resume;          // checkpoint file to resume from ("" = fresh run)
+  // A resume refuses an experiment whose physics differs from the checkpoint's
+  // (docs/reliability.md) unless every difference lies at or below one of these pointers,
+  // or allow_changes is set: deliberate changes (a sweep's variants name theirs).
+  std::vector<std::string> allow_changed;
+  bool allow_changes = false;
   bool quiet = false;
   // Mid-stage checkpoints at these run steps ("on request"; SIGUSR1 asks for one too, and
   // Ctrl-C writes one before it stops). Resuming from one continues the stage.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "grainlab/errors.hpp"
 #include "grainlab/hdf5_recorder.hpp"
 #include "hdf5_util.hpp"
 
@@ -40,6 +41,9 @@ struct SnapshotRecord {
   std::vector<std::pair<std::string, std::vector<std::size_t>>> fluid_cells;
 };
 
+// 32 hex digits from the system's random source: a results file's run id.
+std::string new_run_id();
+
 // Fills r.fluid* from the file's /snapshots/<r.group>/fluid (absent: r.fluid = false).
 // Throws RunError naming the dataset when the group does not follow docs/results.md.
 void read_fluid_record(hid_t file, SnapshotRecord& r);
@@ -59,6 +63,7 @@ class XdmfIndex {
 struct Hdf5Recorder::Impl {
   std::string dir;
   std::string file_path;
+  std::string run_id;  // /meta/run_id
   h5::Handle file;  // declared first: destroyed after every dataset below
   std::map<std::string, SeriesBuffer> series;
   std::vector<SnapshotRecord> snapshots;  // complete snapshots, in index order
@@ -73,6 +78,27 @@ struct Hdf5Recorder::Impl {
   void write_pending(SeriesBuffer& s);
   // Buffers to the file, then H5Fflush: the on-disk file is consistent afterwards.
   void sync();
+  // Space for a write of about `bytes` allocated past the file's end before HDF5 writes any
+  // of it (hdf5_space.cpp); OutputError when there is none. `trim` gives back what the last
+  // write did not use. After a failed write the recorder refuses every other one.
+  void reserve(std::uint64_t bytes, const std::string& what);
+  void trim();
+  // A write HDF5 could make only in part (OutputError from inside it): the file is left as
+  // of its last flush, and HDF5 can no longer write to it (not at close, not at exit).
+  [[noreturn]] void write_failed(const std::string& what, const std::string& cause);
+  bool failed = false;
+  // Runs a write: an OutputError from inside HDF5 goes through write_failed.
+  template <class F>
+  void guard(const std::string& what, F&& f) {
+    try {
+      f();
+    } catch (const OutputError& e) {
+      if (!failed) write_failed(what, e.what());
+      throw;
+    }
+  }
+  // Bytes the pending rows of every series take once written, with their chunks.
+  std::uint64_t pending_bytes() const;
   // H5Fflush only: metadata of arrays/attributes just written reaches the file.
   void flush_file();
   void load_snapshot_records();

@@ -164,11 +164,16 @@ void Hdf5Recorder::Impl::write_pending(SeriesBuffer& s) {
 
 void Hdf5Recorder::Impl::flush_file() {
   h5::check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flush");
+  trim();
 }
 
 void Hdf5Recorder::Impl::sync() {
-  for (auto& [name, s] : series) write_pending(s);
-  flush_file();
+  const std::uint64_t bytes = pending_bytes();
+  if (bytes > 0 || failed) reserve(bytes, "the rows of the series");
+  guard("the rows of the series", [&] {
+    for (auto& [name, s] : series) write_pending(s);
+    flush_file();
+  });
 }
 
 // ---------------------------------------------------------------------------- recorder
@@ -196,13 +201,24 @@ Hdf5Recorder::Hdf5Recorder(const std::string& dir, bool append) : impl_(std::mak
     fs::remove(fs::path(dir) / "snapshots.xdmf", ec);
   }
   h5::require_group(impl_->file.get(), "/series");
+  // The file's run id: a new file (or one from before run ids) gets one.
+  h5::Handle meta = h5::require_group(impl_->file.get(), "/meta");
+  if (h5::has_attr(meta.get(), "run_id")) impl_->run_id = h5::read_attr_string(meta.get(), "run_id");
+  if (impl_->run_id.empty()) {
+    impl_->run_id = new_run_id();
+    h5::write_attr(meta.get(), "run_id", impl_->run_id);
+  }
   impl_->sync();
 }
 
 Hdf5Recorder::~Hdf5Recorder() {
   if (!impl_ || !impl_->file.valid()) return;
+  h5::QuietErrors quiet;  // also over the closes below, after a failed write
+  if (impl_->failed) {  // the file stays as of its last flush (hdf5_space.cpp)
+    impl_->series.clear();
+    return;
+  }
   try {
-    h5::QuietErrors quiet;
     impl_->sync();
   } catch (const std::exception& e) {
     std::cerr << "grainlab: could not flush " << impl_->file_path << ": " << e.what() << "\n";
@@ -211,15 +227,18 @@ Hdf5Recorder::~Hdf5Recorder() {
 }
 
 std::string Hdf5Recorder::path() const { return impl_->file_path; }
+std::string Hdf5Recorder::run_id() const { return impl_->run_id; }
 
 void Hdf5Recorder::row(const std::string& group,
                        const std::vector<std::pair<std::string, double>>& values) {
   h5::QuietErrors quiet;
-  SeriesBuffer& s = impl_->series_for(group, values);
-  for (auto& [name, v] : values) s.pending.push_back(v);
+  if (impl_->failed) impl_->reserve(0, series_path(group));  // refuses, naming the earlier failure
+  SeriesBuffer* s = nullptr;
+  impl_->guard(series_path(group), [&] { s = &impl_->series_for(group, values); });
+  for (auto& [name, v] : values) s->pending.push_back(v);
   // A full block goes to the file at once, followed by a flush, so the file on disk is
   // consistent except during that short write.
-  if (s.pending_rows() >= kSeriesChunkRows) impl_->sync();
+  if (s->pending_rows() >= kSeriesChunkRows) impl_->sync();
 }
 
 std::size_t Hdf5Recorder::series_rows(const std::string& group) {
@@ -281,8 +300,11 @@ void Hdf5Recorder::array(const std::string& path, std::span<const double> data,
   if (count != data.size())
     throw RunError("results.h5: " + path + ": shape holds " + std::to_string(count) +
                    " values but " + std::to_string(data.size()) + " were given");
-  h5::write_dataset(impl_->file.get(), path, H5T_NATIVE_DOUBLE, data.data(), shape);
-  impl_->flush_file();
+  impl_->reserve(data.size() * sizeof(double), path);
+  impl_->guard(path, [&] {
+    h5::write_dataset(impl_->file.get(), path, H5T_NATIVE_DOUBLE, data.data(), shape);
+    impl_->flush_file();
+  });
 }
 
 void Hdf5Recorder::array_int(const std::string& path, std::span<const std::int64_t> data,
@@ -292,23 +314,32 @@ void Hdf5Recorder::array_int(const std::string& path, std::span<const std::int64
   if (count != data.size())
     throw RunError("results.h5: " + path + ": shape holds " + std::to_string(count) +
                    " values but " + std::to_string(data.size()) + " were given");
-  h5::write_dataset(impl_->file.get(), path, H5T_NATIVE_INT64, data.data(), shape);
-  impl_->flush_file();
+  impl_->reserve(data.size() * sizeof(std::int64_t), path);
+  impl_->guard(path, [&] {
+    h5::write_dataset(impl_->file.get(), path, H5T_NATIVE_INT64, data.data(), shape);
+    impl_->flush_file();
+  });
 }
 
 void Hdf5Recorder::attribute(const std::string& path, const std::string& key,
                              const std::string& value) {
   h5::QuietErrors quiet;
-  h5::Handle obj = h5::require_object(impl_->file.get(), path);
-  h5::write_attr(obj.get(), key, value);
-  impl_->flush_file();
+  impl_->reserve(value.size(), path + " " + key);
+  impl_->guard(path + " " + key, [&] {
+    h5::Handle obj = h5::require_object(impl_->file.get(), path);
+    h5::write_attr(obj.get(), key, value);
+    impl_->flush_file();
+  });
 }
 
 void Hdf5Recorder::attribute(const std::string& path, const std::string& key, double value) {
   h5::QuietErrors quiet;
-  h5::Handle obj = h5::require_object(impl_->file.get(), path);
-  h5::write_attr(obj.get(), key, value);
-  impl_->flush_file();
+  impl_->reserve(sizeof value, path + " " + key);
+  impl_->guard(path + " " + key, [&] {
+    h5::Handle obj = h5::require_object(impl_->file.get(), path);
+    h5::write_attr(obj.get(), key, value);
+    impl_->flush_file();
+  });
 }
 
 void Hdf5Recorder::flush() {
@@ -318,17 +349,21 @@ void Hdf5Recorder::flush() {
 
 void Hdf5Recorder::write_metadata(const json& resolved_config, const json& plugins) {
   h5::QuietErrors quiet;
+  const std::string config_text = resolved_config.dump(2), plugins_text = plugins.dump(2);
+  impl_->reserve(config_text.size() + plugins_text.size(), "/meta");
+  impl_->guard("/meta", [&] {
   h5::Handle meta = h5::require_group(impl_->file.get(), "/meta");
   h5::write_attr(meta.get(), "layout_version", std::int64_t{1});
   h5::write_attr(meta.get(), "grainlab_version", std::string(kVersion));
   h5::write_attr(meta.get(), "git_revision", std::string(git_revision()));
-  h5::write_attr(meta.get(), "config_json", resolved_config.dump(2));
-  h5::write_attr(meta.get(), "plugins_json", plugins.dump(2));
+  h5::write_attr(meta.get(), "config_json", config_text);
+  h5::write_attr(meta.get(), "plugins_json", plugins_text);
   // A resumed run keeps the original creation time and notes when it resumed.
   h5::write_attr(meta.get(), h5::has_attr(meta.get(), "created") ? "resumed" : "created",
                  iso_time_utc());
   h5::write_attr(meta.get(), "hostname", host_name());
   impl_->flush_file();
+  });
 }
 
 }  // namespace grainlab

@@ -106,56 +106,60 @@ void Hdf5Recorder::snapshot(const SimState& s, const std::string& label) {
   std::snprintf(name, sizeof name, "%05zu", index);
   const std::string base = std::string("/snapshots/") + name;
 
-  std::vector<double> fmag(n);
-  for (std::size_t k = 0; k < n; ++k)
-    fmag[k] = std::sqrt(p.fx[k] * p.fx[k] + p.fy[k] * p.fy[k] + p.fz[k] * p.fz[k]);
-  std::vector<std::int64_t> vertices(n);
-  for (std::size_t k = 0; k < n; ++k) vertices[k] = static_cast<std::int64_t>(k);
+  // ids, 5 vectors, 2 scalars, the vertices; per contact 2 ids, 2 vectors, fn, 2 nodes
+  impl_->reserve(n * 19 * sizeof(double) + c.size() * 11 * sizeof(double), base);
+  impl_->guard(base, [&] {
+    std::vector<double> fmag(n);
+    for (std::size_t k = 0; k < n; ++k)
+      fmag[k] = std::sqrt(p.fx[k] * p.fx[k] + p.fy[k] * p.fy[k] + p.fz[k] * p.fz[k]);
+    std::vector<std::int64_t> vertices(n);
+    for (std::size_t k = 0; k < n; ++k) vertices[k] = static_cast<std::int64_t>(k);
 
-  auto put = [&](const std::string& rel, const std::vector<double>& v, std::vector<std::size_t> shape) {
-    h5::write_dataset(f, base + "/" + rel, H5T_NATIVE_DOUBLE, v.data(), shape);
-  };
-  auto put_int = [&](const std::string& rel, const std::vector<std::int64_t>& v,
-                     std::vector<std::size_t> shape) {
-    h5::write_dataset(f, base + "/" + rel, H5T_NATIVE_INT64, v.data(), shape);
-  };
-  put_int("id", p.id, {n});
-  put("position", interleave(p.x, p.y, p.z), {n, 3});
-  put("radius", p.radius, {n});
-  put("velocity", interleave(p.vx, p.vy, p.vz), {n, 3});
-  put("omega", interleave(p.wx, p.wy, p.wz), {n, 3});
-  put("force", interleave(p.fx, p.fy, p.fz), {n, 3});
-  put("force_magnitude", fmag, {n});
-  put_int("xdmf_vertices", vertices, {n});  // Polyvertex connectivity 0..N-1 for ParaView
+    auto put = [&](const std::string& rel, const std::vector<double>& v, std::vector<std::size_t> shape) {
+      h5::write_dataset(f, base + "/" + rel, H5T_NATIVE_DOUBLE, v.data(), shape);
+    };
+    auto put_int = [&](const std::string& rel, const std::vector<std::int64_t>& v,
+                       std::vector<std::size_t> shape) {
+      h5::write_dataset(f, base + "/" + rel, H5T_NATIVE_INT64, v.data(), shape);
+    };
+    put_int("id", p.id, {n});
+    put("position", interleave(p.x, p.y, p.z), {n, 3});
+    put("radius", p.radius, {n});
+    put("velocity", interleave(p.vx, p.vy, p.vz), {n, 3});
+    put("omega", interleave(p.wx, p.wy, p.wz), {n, 3});
+    put("force", interleave(p.fx, p.fy, p.fz), {n, 3});
+    put("force_magnitude", fmag, {n});
+    put_int("xdmf_vertices", vertices, {n});  // Polyvertex connectivity 0..N-1 for ParaView
 
-  const std::size_t m = c.size();
-  put_int("contacts/i", c.i_id, {m});
-  put_int("contacts/j", c.j_id, {m});
-  put("contacts/fn", c.fn, {m});
-  put("contacts/point", c.point, {m, 3});
-  put("contacts/force", c.force, {m, 3});
-  put_int("contacts/nodes", c.nodes, {m, 2});
+    const std::size_t m = c.size();
+    put_int("contacts/i", c.i_id, {m});
+    put_int("contacts/j", c.j_id, {m});
+    put("contacts/fn", c.fn, {m});
+    put("contacts/point", c.point, {m, 3});
+    put("contacts/force", c.force, {m, 3});
+    put_int("contacts/nodes", c.nodes, {m, 2});
 
-  // The fluid's cell fields of its last coupling (FluidSolver::write_fields), before the
-  // attributes that mark the snapshot complete and before the XDMF index that describes them.
-  SnapshotRecord rec{name, s.time, label, n, m};
-  if (const auto* fluid = dynamic_cast<const FluidSolver*>(s.fluid)) {
-    fluid->write_fields(s, *this, base + "/fluid");
-    read_fluid_record(f, rec);
-  }
+    // The fluid's cell fields of its last coupling (FluidSolver::write_fields), before the
+    // attributes that mark the snapshot complete and before the XDMF index that describes them.
+    SnapshotRecord rec{name, s.time, label, n, m};
+    if (const auto* fluid = dynamic_cast<const FluidSolver*>(s.fluid)) {
+      fluid->write_fields(s, *this, base + "/fluid");
+      read_fluid_record(f, rec);
+    }
 
-  h5::Handle g = h5::require_group(f, base);
-  h5::write_attr(g.get(), "time", s.time);
-  h5::write_attr(g.get(), "step", std::int64_t{s.step});
-  h5::write_attr(g.get(), "stage", s.stage);
-  h5::write_attr(g.get(), "label", label);
-  h5::write_attr(g.get(), "particles", static_cast<std::int64_t>(n));
-  h5::write_attr(g.get(), "contacts", static_cast<std::int64_t>(m));
+    h5::Handle g = h5::require_group(f, base);
+    h5::write_attr(g.get(), "time", s.time);
+    h5::write_attr(g.get(), "step", std::int64_t{s.step});
+    h5::write_attr(g.get(), "stage", s.stage);
+    h5::write_attr(g.get(), "label", label);
+    h5::write_attr(g.get(), "particles", static_cast<std::int64_t>(n));
+    h5::write_attr(g.get(), "contacts", static_cast<std::int64_t>(m));
 
-  impl_->snapshots.push_back(rec);
-  impl_->next_snapshot = index + 1;
-  impl_->sync();  // the XDMF below must only point at data that is on disk
-  impl_->xdmf.write(impl_->dir, "results.h5", impl_->snapshots);
+    impl_->snapshots.push_back(rec);
+    impl_->next_snapshot = index + 1;
+    impl_->sync();  // the XDMF below must only point at data that is on disk
+    impl_->xdmf.write(impl_->dir, "results.h5", impl_->snapshots);
+  });
 }
 
 std::size_t Hdf5Recorder::snapshot_count() const { return impl_->snapshots.size(); }

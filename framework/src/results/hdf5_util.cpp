@@ -31,7 +31,17 @@ namespace {
 
 // The innermost few descriptions of the current HDF5 error stack: the innermost usually
 // names the real cause (errno text, "name doesn't exist", ...).
-std::string stack_message() {
+// The system's reason when a read or write of the file failed ("File too large", "No
+// space left on device"): HDF5 puts it in the innermost description as error message = '...'.
+std::string system_cause(const std::string& desc) {
+  const std::string key = "error message = '";
+  const auto a = desc.find(key);
+  if (a == std::string::npos || desc.find("errno = ") == std::string::npos) return "";
+  const auto b = desc.find('\'', a + key.size());
+  return desc.substr(a + key.size(), b == std::string::npos ? std::string::npos : b - a - key.size());
+}
+
+std::string stack_message(std::string* cause = nullptr) {
   std::vector<std::string> descs;
   H5Ewalk2(
       H5E_DEFAULT, H5E_WALK_UPWARD,
@@ -42,6 +52,9 @@ std::string stack_message() {
       },
       &descs);
   H5Eclear2(H5E_DEFAULT);
+  if (cause)
+    for (auto& d : descs)
+      if (cause->empty()) *cause = system_cause(d);
   std::string s;
   for (auto& d : descs) s += (s.empty() ? "" : "; ") + d;
   return s.empty() ? "unknown HDF5 error" : s;
@@ -49,13 +62,22 @@ std::string stack_message() {
 
 }  // namespace
 
+// A failed write of the file itself (full disk, quota, size limit) is an OutputError with
+// the system's reason; any other HDF5 failure a RunError with HDF5's.
+[[noreturn]] void fail(const std::string& what) {
+  std::string cause;
+  const std::string m = stack_message(&cause);
+  if (!cause.empty()) throw OutputError("results.h5: " + what + ": " + cause);
+  throw RunError("results.h5: " + what + ": " + m);
+}
+
 hid_t check_id(hid_t id, const std::string& what) {
-  if (id < 0) throw RunError("results.h5: " + what + ": " + stack_message());
+  if (id < 0) fail(what);
   return id;
 }
 
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw RunError("results.h5: " + what + ": " + stack_message());
+  if (status < 0) fail(what);
 }
 
 std::vector<std::string> split_path(const std::string& p) {

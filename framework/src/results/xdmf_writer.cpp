@@ -3,6 +3,7 @@
 #include <pugixml.hpp>
 
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -160,10 +161,15 @@ void XdmfIndex::write(const std::string& dir, const std::string& h5_name,
     {
       std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
       f << text;
-      if (!f.flush()) throw RunError("cannot write " + tmp.string());
+      if (!f.flush()) {
+        const int err = errno;
+        f.close();
+        fs::remove(tmp, ec);
+        throw OutputError("cannot write " + tmp.string() + ": " + std::strerror(err));
+      }
     }
     fs::rename(tmp, target, ec);  // atomic: a reader never sees half a file
-    if (ec) throw RunError("cannot write " + target.string() + ": " + ec.message());
+    if (ec) throw OutputError("cannot write " + target.string() + ": " + ec.message());
     written_ = snapshots.size();
     return;
   }
@@ -178,7 +184,9 @@ void XdmfIndex::write(const std::string& dir, const std::string& h5_name,
   if (!f) throw RunError("cannot open " + target.string() + " to add a snapshot");
   const bool ok = std::fseek(f, long(body_end_), SEEK_SET) == 0 &&
                   std::fwrite(add.data(), 1, add.size(), f) == add.size();
-  if (std::fclose(f) != 0 || !ok) throw RunError("cannot write " + target.string());
+  const int err = ok ? 0 : errno;
+  if (std::fclose(f) != 0 || !ok)  // a resume rewrites the index whole from results.h5
+    throw OutputError("cannot write " + target.string() + ": " + std::strerror(err ? err : errno));
   body_end_ += body;
   written_ = snapshots.size();
 }

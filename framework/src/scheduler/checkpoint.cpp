@@ -1,6 +1,11 @@
 #include "checkpoint.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -121,15 +126,35 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
             {"components", c.components},
             {"config", c.config},
             {"series_rows", c.series_rows},
-            {"schedule", c.schedule}};
-  const auto bytes = json::to_cbor(j);
+            {"schedule", c.schedule},
+            {"fingerprint", c.fingerprint},
+            {"results_run_id", c.results_run_id}};
+  write_file_atomic(path, json::to_cbor(j));
+}
+
+// Written whole to a temporary, synced, then renamed over `path`: a killed run or a full
+// disk leaves the checkpoint of that name from before whole (an ofstream reports a failed
+// write only at its close, which nobody checked: a short file was renamed into place).
+void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!f) throw RunError("cannot write checkpoint " + tmp);
+  auto fail = [&](const std::string& what, int err, int fd) {
+    if (fd >= 0) ::close(fd);
+    ::unlink(tmp.c_str());
+    throw OutputError(path + ": cannot write the checkpoint (" + what + "): " + std::strerror(err) +
+                      "; the checkpoints written before are unchanged. Free space (or raise the quota or the "
+                      "file size limit) and resume from the last one");
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("create " + tmp, errno, -1);
+  for (std::size_t at = 0; at < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + at, bytes.size() - at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail("write " + tmp, n < 0 ? errno : ENOSPC, fd);
+    at += std::size_t(n);
   }
-  std::rename(tmp.c_str(), path.c_str());  // atomic: a killed run leaves the old one whole
+  if (::fsync(fd) != 0) fail("sync " + tmp, errno, fd);
+  if (::close(fd) != 0) fail("close " + tmp, errno, -1);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename " + tmp, errno, -1);
 }
 
 json read_checkpoint(const std::string& path) {

@@ -1,7 +1,9 @@
 #pragma once
 // Checkpoints: the whole state at a stage end (or on request), CBOR-encoded, written
 // atomically. Resuming rebuilds the scene from the graph stored inside, then this state.
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "grainlab/params.hpp"
 #include "grainlab/state.hpp"
@@ -19,9 +21,13 @@ struct Checkpoint {
   json config;                 // the resolved experiment
   json series_rows;            // /series group -> rows written by then (resume truncates)
   json schedule;               // id -> the component's interval state (last mark, coupling time)
+  json fingerprint;            // the physics it was made with (fingerprint.hpp)
+  std::string results_run_id;  // /meta/run_id of the results.h5 written alongside
 };
 
+// OutputError (exit 3) when the file cannot be written whole; the old one stays.
 void write_checkpoint(const std::string& path, const Checkpoint& c);
+void write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes);
 json read_checkpoint(const std::string& path);
 void restore_state(const json& checkpoint, SimState& s);
 

@@ -29,6 +29,7 @@
 #include "grainlab/registry.hpp"
 #include "grainlab/stepper.hpp"
 #include "progress.hpp"
+#include "resume_check.hpp"
 #include "scene.hpp"
 
 namespace grainlab {
@@ -293,7 +294,14 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
   json resume_ckpt;
   if (!opt.resume.empty()) {
     resume_ckpt = detail::read_checkpoint(opt.resume);
+    for (const auto& w : detail::check_same_physics(resume_ckpt, opt.resume, doc, opt.allow_changed,
+                                                    opt.allow_changes))
+      std::cerr << "[grainlab] warning: resuming with a changed physics, as allowed: " << w << "\n";
+    detail::check_results_belong(resume_ckpt, opt.resume, opt.out_dir);
     detail::restore_state(resume_ckpt, s);
+    // A given /dem/dt is the document's (the same as the checkpoint's unless a change was
+    // allowed, which must then act); a dt taken from the critical step stays the stage's.
+    if (doc.at("dem").contains("dt")) s.dt = doc.at("dem").at("dt").get<double>();
     first_stage = resume_ckpt.at("next_stage").get<std::size_t>();
     resume_mid_stage = resume_ckpt.value("mid_stage", false);
     const json& cs = resume_ckpt.at("components");
@@ -352,6 +360,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     ck.components = json::object();
     for (auto& c : inst) ck.components[c.id] = c.obj->save();
     ck.config = doc;
+    ck.fingerprint = detail::checkpoint_fingerprint(doc, next_stage, mid);
+    ck.results_run_id = rec.run_id();
     rec.flush();
     ck.schedule = schedule_json(inst);
     ck.series_rows = json::object();

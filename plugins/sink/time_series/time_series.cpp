@@ -59,6 +59,14 @@ class TimeSeries : public Sink {
     seen_.clear();
   }
 
+  // A run resumed inside a stage records the same columns (a prefix's matches were fixed at
+  // the first record) and still knows which of them the stage has seen.
+  json save() const override { return {{"columns", columns_}, {"seen", seen_}}; }
+  void load(const json& j) override {
+    columns_ = j.value("columns", std::vector<std::string>{});
+    seen_ = j.value("seen", std::set<std::string>{});
+  }
+
  private:
   std::vector<std::string> expand(const SimState& s) const {
     std::vector<std::string> cols;
