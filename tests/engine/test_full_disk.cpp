@@ -70,7 +70,7 @@ TEST(FullDisk, AFailedResultsWriteStopsTheRunAndKeepsWhatWasWritten) {
   fs::create_directories(dir);
   std::ofstream(dir / "doc.json") << kDoc;
   const fs::path out = dir / "out";
-  const rlim_t kLimit = 1 << 20;  // results.h5 reaches it after some 15 snapshots
+  const rlim_t kLimit = 4 << 20;  // results.h5 comes near it after some 50 snapshots
   const Child c = run_limited({GRAINLAB_BINARY_DIR "/bin/grainlab", "run", (dir / "doc.json").string(), "-q", "-j1",
                                "--out", out.string()},
                               kLimit, dir / "log.txt");
@@ -78,7 +78,7 @@ TEST(FullDisk, AFailedResultsWriteStopsTheRunAndKeepsWhatWasWritten) {
   EXPECT_EQ(WEXITSTATUS(c.status), 3) << c.log;
   EXPECT_NE(c.log.find("results.h5"), std::string::npos) << c.log;
   EXPECT_NE(c.log.find("File too large"), std::string::npos) << c.log;
-  EXPECT_NE(c.log.find("free space"), std::string::npos) << c.log;
+  EXPECT_NE(c.log.find("Free space"), std::string::npos) << c.log;
   EXPECT_LE(fs::file_size(out / "results.h5"), kLimit);
 
   // What was written before the failure reads back: every series column whole, every

@@ -108,7 +108,8 @@ TEST(ResumeChecks, EndConditionsLaterStagesAndSinksNeedNoFlag) {
                               "--set /components/2/every/steps=25 --set /outputs/flush_every_steps=100";
   Result r = sc.resume(sc.mid, changes);
   EXPECT_EQ(r.code, 0) << r.out;
-  r = sc.resume(sc.end, changes + " --set '/stages/1/components=[\"hertz\"]'");
+  r = sc.resume(sc.end, "--set /stages/1/until/steps=50 --set /components/2/every/steps=25 "
+                        "--set /outputs/flush_every_steps=100 --set '/stages/1/components=[\"hertz\"]'");
   EXPECT_EQ(r.code, 0) << r.out;
   // a completed stage's end condition made the state: refused
   r = sc.resume(sc.end, "--set /stages/0/until/steps=400");

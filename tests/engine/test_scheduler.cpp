@@ -385,38 +385,48 @@ void expect_same_series(const fs::path& a, const fs::path& b, const std::string&
 
 }  // namespace
 
-// A checkpoint inside a stage at a step that is no multiple of the sinks' intervals, with
-// walls moving under a servo (rebuilds from wall travel, spatial sorts between), a sink on
-// steps and one on a metric: the resumed run ends bitwise where the uninterrupted one does
-// (positions, velocities, spins), and every recorded row (steps and values) is the same.
+// Checkpoints inside a stage at steps that are no multiple of the sinks' intervals, in a
+// consolidation (its strain-rate cap from the inertial number, d50 and grain density, taken
+// at the stage's start) and in a compression with walls moving under a servo (rebuilds from
+// wall travel, spatial sorts between), with sinks on steps and on a metric: each resumed
+// run ends bitwise where the uninterrupted one does (positions, velocities, spins), and
+// every recorded row (steps and values) is the same.
 TEST(Scheduler, MidStageResumeIsBitIdenticalWithSinksInPhase) {
   json doc = small_doc();
   doc["dem"]["sort_every"] = 3;
+  doc["components"].push_back({{"id", "iso"}, {"plugin", "servo/isotropic_consolidation"},
+                               {"params", {{"p", 5e3}, {"check_every", 50}, {"inertial_number", 1e-3}}}});
   doc["components"].push_back({{"id", "press"}, {"plugin", "servo/strain_rate"},
                                {"params", {{"rates", {20, 20, 40}}}}});
   doc["components"].push_back({{"id", "series"}, {"plugin", "sink/time_series"}, {"every", {{"steps", 70}}},
-                               {"params", {{"metrics", "kinetic_energy, contacts, wall_force_*"}}}});
+                               {"params", {{"metrics", "kinetic_energy, contacts, wall_force_*"}, {"group", "series"}}}});
   doc["components"].push_back({{"id", "fabric"}, {"plugin", "sink/fabric_anisotropy"},
                                {"every", {{"metric", "kinetic_energy"}, {"delta", 1e-9}}}});
   doc["stages"] = json::array(
       {doc["stages"][0],
+       {{"name", "consolidate"}, {"components", {"hertz", "rolling", "iso", "macro", "series"}},
+        {"until", {{"steps", 3000}}}},
        {{"name", "press"}, {"components", {"hertz", "rolling", "press", "macro", "series", "fabric"}},
         {"until", {{"steps", 2600}}}}});
-  const std::int64_t kMid = 3000 + 1237;  // no multiple of 100 or 70
+  const std::int64_t kInConsolidation = 3000 + 1237, kInPress = 6000 + 1111;  // no multiples of 100 or 70
   const auto full = tmpdir("phase_full");
-  run(doc, full.string(), "", {kMid});
-  const auto part = tmpdir("phase_part");
-  fs::create_directories(part);
-  fs::copy_file(full / "results.h5", part / "results.h5");
-  run(doc, part.string(), (full / ("checkpoint_step" + std::to_string(kMid) + ".cbor")).string());
-  const auto a = detail::read_checkpoint((full / "checkpoint_1_press.cbor").string());
-  const auto b = detail::read_checkpoint((part / "checkpoint_1_press.cbor").string());
+  run(doc, full.string(), "", {kInConsolidation, kInPress});
+  const auto a = detail::read_checkpoint((full / "checkpoint_2_press.cbor").string());
   ASSERT_GT(a.at("metrics").at("contacts").get<double>(), 100.0);  // a dense, loaded packing
-  EXPECT_EQ(a.at("step"), b.at("step"));
-  expect_same_particles(a, b);
-  for (const char* g : {"macro", "series", "fabric"}) expect_same_series(full, part, g);
-  rt::File f((part / "results.h5").string());
-  const auto steps = rt::read<double>(f.id, "/series/series/step");
-  ASSERT_GT(steps.size(), 30u);
-  for (double st : steps) EXPECT_TRUE(st == 5600 || std::fmod(st - 3000, 70) == 0) << st;  // in phase
+  for (const std::int64_t mid : {kInConsolidation, kInPress}) {
+    SCOPED_TRACE("resumed at step " + std::to_string(mid));
+    const auto part = tmpdir("phase_part");
+    fs::create_directories(part);
+    fs::copy_file(full / "results.h5", part / "results.h5");
+    run(doc, part.string(), (full / ("checkpoint_step" + std::to_string(mid) + ".cbor")).string());
+    const auto b = detail::read_checkpoint((part / "checkpoint_2_press.cbor").string());
+    EXPECT_EQ(a.at("step"), b.at("step"));
+    expect_same_particles(a, b);
+    for (const char* g : {"macro", "series", "fabric"}) expect_same_series(full, part, g);
+    rt::File f((part / "results.h5").string());
+    const auto steps = rt::read<double>(f.id, "/series/series/step");
+    ASSERT_GT(steps.size(), 60u);
+    for (double st : steps)  // in phase with each stage's start (3000, 6000) or its end
+      EXPECT_TRUE(st == 6000 || st == 8600 || std::fmod(st - (st < 6000 ? 3000 : 6000), 70) == 0) << st;
+  }
 }
