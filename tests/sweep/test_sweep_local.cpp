@@ -305,3 +305,20 @@ TEST(SweepLocal, SharedStagesRunOnceAndTheVariantsResumeFromThem) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_HAS(r.out, "/sweep/shared_stages: expected a whole number from 0 to 1");
 }
+
+// A variant may change what the shared stages used (here the grains' friction, which the
+// generation stage's materials hold): the change is its axis, so the runner passes that
+// pointer as --allow-changed and the resume accepts it; the manifest lists it.
+TEST(SweepLocal, SharedStagesVariantsMayChangeWhatTheSharedStagesUsed) {
+  const fs::path out = fresh("shared_physics");
+  const std::string axis = R"( --set '/sweep/axes/1={"name": "mu", "pointer": "/materials/sand/mu_s", "values": [0.4]}')"
+                           R"( --set '/sweep/reference={"fluid": "cvode_compressible", "mu": "0.4"}')";
+  auto r = cli(sweep_args(out, 2) + " --set /sweep/shared_stages=1" + axis);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json m = read_json(out / "sweep.json");
+  ASSERT_EQ(m["variants"].size(), 2u);
+  for (const auto& v : m["variants"]) {
+    EXPECT_EQ(v["allow_changed"], json::array({"/components/3", "/materials/sand/mu_s"})) << v.dump();
+    EXPECT_EQ(read_json(out / v["folder"].get<std::string>() / "status.json")["exit_code"], 0) << v.dump();
+  }
+}
