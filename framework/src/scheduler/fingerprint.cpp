@@ -86,7 +86,8 @@ json physics_fingerprint(const json& doc, std::size_t next_stage, bool mid_stage
     const std::string id = todo.back();
     todo.pop_back();
     if (!by_id.count(id)) continue;
-    for (const auto& [role, target] : by_id.at(id).value("uses", json::object()).items())
+    const json uses = by_id.at(id).value("uses", json::object());  // held: items() refers to it
+    for (const auto& [role, target] : uses.items())
       if (target.is_string() && !sink(target.get<std::string>()) && used.insert(target.get<std::string>()).second)
         todo.push_back(target.get<std::string>());
   }
