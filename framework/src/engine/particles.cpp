@@ -1,5 +1,4 @@
 #include "grainlab/particles.hpp"
-#include "grainlab/exact_sum.hpp"
 
 #include <numbers>
 
@@ -78,12 +77,10 @@ void Particles::zero_forces() {
   for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) std::fill(v->begin(), v->end(), 0.0);
 }
 
-// Independent of the particles' memory order (exact_sum.hpp): a stage's start values
-// (void ratios, grain density) are the same in a run resumed inside it.
 double Particles::solid_volume() const {
-  ExactSum s;
-  for (double r : radius) s.add(r * r * r);
-  return 4.0 / 3.0 * std::numbers::pi * s.value();
+  double s = 0;
+  for (double r : radius) s += r * r * r;
+  return 4.0 / 3.0 * std::numbers::pi * s;
 }
 
 }  // namespace grainlab

@@ -5,8 +5,6 @@
 #include <numeric>
 #include <vector>
 
-#include "grainlab/exact_sum.hpp"
-
 namespace grainlab::cell_test {
 
 double unbalanced_force_index(const SimState& s) {
@@ -35,12 +33,8 @@ double mass_median_diameter(const Particles& p) {
   if (n == 0) return 0;
   std::vector<std::size_t> idx(n);
   std::iota(idx.begin(), idx.end(), 0);
-  // By radius, then id: the same sequence whatever the particles' memory order (a run
-  // resumed inside a stage has the checkpoint's), so the same d50 to the bit.
-  std::sort(idx.begin(), idx.end(), [&](auto a, auto b) {
-    return p.radius[a] != p.radius[b] ? p.radius[a] < p.radius[b] : p.id[a] < p.id[b];
-  });
-  const double total = total_mass(p);
+  std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return p.radius[a] < p.radius[b]; });
+  const double total = std::accumulate(p.mass.begin(), p.mass.end(), 0.0);
   double cum = 0;
   for (std::size_t k : idx) {
     cum += p.mass[k];
@@ -49,15 +43,9 @@ double mass_median_diameter(const Particles& p) {
   return 2 * p.radius[idx.back()];
 }
 
-double total_mass(const Particles& p) {
-  ExactSum m;
-  for (double v : p.mass) m.add(v);
-  return m.value();
-}
-
 double grain_density(const Particles& p) {
   const double v = p.solid_volume();
-  return v > 0 ? total_mass(p) / v : 0.0;
+  return v > 0 ? std::accumulate(p.mass.begin(), p.mass.end(), 0.0) / v : 0.0;
 }
 
 double inertial_number(double rate, double d50, double rho, double p_eff) {

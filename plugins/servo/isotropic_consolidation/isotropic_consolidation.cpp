@@ -71,16 +71,23 @@ class IsotropicConsolidation final : public Servo {
 
   void stage_begin(SimState& s) override {
     require_cell(s, "servo/isotropic_consolidation (" + pointer_ + ")");
-    v_solid_ = s.particles.solid_volume();
-    if (!(v_solid_ > 0))
-      throw RunError(pointer_ + ": no particles to consolidate at the start of stage '" +
-                     s.stage + "' (put a generator in this stage or an earlier one)");
+    // Resumed inside this stage: its start's solid volume, margin and rate cap are kept
+    // (summed again in the checkpoint's particle order they differ in the last bits).
+    const bool keep = resumed_ && active_ && stage_ == s.stage && v_solid_ > 0;
+    active_ = true;
+    stage_ = s.stage;
+    if (!keep) {
+      v_solid_ = s.particles.solid_volume();
+      if (!(v_solid_ > 0))
+        throw RunError(pointer_ + ": no particles to consolidate at the start of stage '" +
+                       s.stage + "' (put a generator in this stage or an earlier one)");
+      const double d50 = mass_median_diameter(s.particles);
+      margin_ = margin_d50_ * d50;
+      const double rho = grain_density(s.particles);
+      max_rate_ = max_rate_param_ > 0 ? max_rate_param_
+                                      : rate_for_inertial_number(inertial_, d50, rho, p_);
+    }
     ref_.capture(s.walls);
-    const double d50 = mass_median_diameter(s.particles);
-    margin_ = margin_d50_ * d50;
-    const double rho = grain_density(s.particles);
-    max_rate_ = max_rate_param_ > 0 ? max_rate_param_
-                                    : rate_for_inertial_number(inertial_, d50, rho, p_);
     // The particle materials (walls keep theirs) and their mu_s at the stage start.
     std::vector<bool> used(s.materials.size(), false);
     for (auto m : s.particles.material) used.at(m) = true;
@@ -112,6 +119,7 @@ class IsotropicConsolidation final : public Servo {
   }
 
   void stage_end(SimState& s) override {
+    active_ = false;
     for (int a = 0; a < 3; ++a) set_axis_speed(s.walls, a, 0.0);
     if (restore_ && !orig_mu_.empty()) {
       for (auto [m, mu] : orig_mu_) s.materials.props[m]["mu_s"] = mu;
@@ -133,7 +141,8 @@ class IsotropicConsolidation final : public Servo {
 
   json save() const override {
     return {{"mu", mu_}, {"consolidated", consolidated_}, {"hold", hold_}, {"mu_prev", mu_prev_},
-            {"e_prev", e_prev_}};
+            {"e_prev", e_prev_}, {"active", active_}, {"stage", stage_}, {"v_solid", v_solid_},
+            {"margin", margin_}, {"max_rate", max_rate_}};
   }
   void load(const json& j) override {
     if (j.empty()) return;
@@ -142,6 +151,11 @@ class IsotropicConsolidation final : public Servo {
     hold_ = j.at("hold").get<long long>();
     mu_prev_ = j.value("mu_prev", -1.0);
     e_prev_ = j.value("e_prev", -1.0);
+    active_ = j.value("active", false);
+    stage_ = j.value("stage", std::string());
+    v_solid_ = j.value("v_solid", 0.0);
+    margin_ = j.value("margin", 0.0);
+    max_rate_ = j.value("max_rate", 0.0);
     resumed_ = true;
   }
 
@@ -255,7 +269,8 @@ class IsotropicConsolidation final : public Servo {
   std::map<std::size_t, double> orig_mu_;
   double v_solid_ = 0, max_rate_ = 0, mu_ = 0;
   double mu_prev_ = -1, e_prev_ = -1;  // the previous equilibrium (secant step)
-  bool consolidated_ = false, resumed_ = false;
+  bool consolidated_ = false, resumed_ = false, active_ = false;
+  std::string stage_;  // the stage it began last (a resume inside it keeps its start values)
   long long hold_ = 0;
 };
 

@@ -35,7 +35,8 @@ class MacroStress final : public Sink {
 
   void stage_begin(SimState& s) override {
     cell_test::require_cell(s, "sink/macro_stress (" + pointer_ + ")");
-    if (!(resumed_ && active_ && stage_ == s.stage)) {
+    const bool keep = resumed_ && active_ && stage_ == s.stage;  // a mid-stage checkpoint
+    if (!keep) {
       ref_.capture(s.walls);
       records_ = over_ = 0;
       warned_ = false;
@@ -43,6 +44,9 @@ class MacroStress final : public Sink {
     resumed_ = false;
     active_ = true;
     stage_ = s.stage;
+    // The grain scale of the stage's start, kept on a resume inside it: summed again in the
+    // checkpoint's particle order (the spatial sort reorders them) it differs in the last bits.
+    if (keep && g_.d50 > 0) return;
     g_.d50 = cell_test::mass_median_diameter(s.particles);
     g_.rho = cell_test::grain_density(s.particles);
     g_.v_solid = s.particles.solid_volume();
@@ -80,7 +84,8 @@ class MacroStress final : public Sink {
 
   json save() const override {
     return {{"ref", ref_.save()}, {"records", records_}, {"over", over_}, {"warned", warned_},
-            {"active", active_}, {"stage", stage_}};
+            {"active", active_}, {"stage", stage_},
+            {"grains", {g_.d50, g_.rho, g_.v_solid, g_.interior_margin}}};
   }
   void load(const json& j) override {
     if (j.empty()) return;
@@ -90,6 +95,8 @@ class MacroStress final : public Sink {
     warned_ = j.at("warned").get<bool>();
     active_ = j.at("active").get<bool>();
     stage_ = j.at("stage").get<std::string>();
+    const auto g = j.value("grains", std::vector<double>{0, 0, 0, 0});
+    if (g.size() == 4) g_ = {g[0], g[1], g[2], g[3]};
     resumed_ = true;
   }
 

@@ -55,12 +55,16 @@ void MixedShearServo::setup(Setup& su) {
 
 void MixedShearServo::stage_begin(SimState& s) {
   require_cell(s, name());
-  d50_ = mass_median_diameter(s.particles);
-  rho_ = grain_density(s.particles);
   std::array<double, 3> sig{};
   const StressReader rd(s);
   for (int k = 0; k < 3; ++k) sig[k] = rd.total(axes_[k]);
   const bool keep = resumed_ && active_ && stage_ == s.stage;  // mid-stage checkpoint
+  // The grain scale of the stage's start, kept on a resume inside it (summed again in the
+  // checkpoint's particle order it differs in the last bits).
+  if (!keep || !(d50_ > 0)) {
+    d50_ = mass_median_diameter(s.particles);
+    rho_ = grain_density(s.particles);
+  }
   resumed_ = false;
   if (!keep) {
     ref_.capture(s.walls);
@@ -229,7 +233,7 @@ std::vector<TimeScale> MixedShearServo::time_scales(const SimState& s) const {
 
 json MixedShearServo::save() const {
   return {{"rate", rate_}, {"ref", ref_.save()}, {"active", active_}, {"stage", stage_},
-          {"integral", integral_}};
+          {"integral", integral_}, {"d50", d50_}, {"rho", rho_}};
 }
 
 void MixedShearServo::load(const json& j) {
@@ -239,6 +243,8 @@ void MixedShearServo::load(const json& j) {
   active_ = j.at("active").get<bool>();
   stage_ = j.at("stage").get<std::string>();
   integral_ = j.value("integral", std::array<double, 2>{0, 0});
+  d50_ = j.value("d50", 0.0);
+  rho_ = j.value("rho", 0.0);
   resumed_ = true;
 }
 

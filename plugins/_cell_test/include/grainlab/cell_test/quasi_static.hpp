@@ -14,8 +14,6 @@ double unbalanced_force_index(const SimState& s);
 double mass_median_diameter(const Particles& p);
 // Mean grain density, kg/m^3 (total mass / total solid volume).
 double grain_density(const Particles& p);
-// Their total mass, independent of their memory order (exact_sum.hpp).
-double total_mass(const Particles& p);
 
 // I = rate d50 sqrt(rho / p')  and its inverse.
 double inertial_number(double rate, double d50, double rho, double p_eff);
