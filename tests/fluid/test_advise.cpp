@@ -92,5 +92,5 @@ TEST(Advise, ACouplingPastTheServoHoldIsUnstableAndRunRefusesIt) {
   while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
   EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
-  EXPECT_HAS(out, "error: /components/5/every: coupling interval");
+  EXPECT_HAS(out, "default_undrained_small_piso.json: /components/5/every: coupling interval");  // the file, then the place
 }

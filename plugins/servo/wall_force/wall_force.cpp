@@ -38,6 +38,9 @@ class WallForce final : public Servo {
       throw InputError(pointer_ + "/params/wall: no wall named '" + name_ + "'; walls: " +
                        (known.empty() ? "(none)" : known));
     }
+    if (s.walls.list[std::size_t(index_)].prescribed)
+      throw InputError(pointer_ + "/params/wall: wall '" + name_ + "' has a prescribed velocity or angular_velocity "
+                       "(/walls/planes); a servo cannot move it too: remove one of the two");
     publish(s);
   }
   void stage_end(SimState& s) override {
@@ -53,6 +56,7 @@ class WallForce final : public Servo {
         F += b.kn[c] * b.overlap[c];
       }
     Wall& wall = s.walls.list[std::size_t(index_)];
+    held_ = F;
     const double v = k > 0 ? alpha_ * (target_ - F) / (k * s.dt) : max_speed_;
     if (!std::isfinite(v))
       throw RunError(pointer_ + ": wall '" + wall.name + "' got a non-finite speed (force " + number_text(F) +
@@ -62,18 +66,16 @@ class WallForce final : public Servo {
   }
 
  private:
-  static double pushing_force(const Wall& w) {
-    return -(w.force[0] * w.n[0] + w.force[1] * w.n[1] + w.force[2] * w.n[2]);
-  }
+  // The force the law holds (F_el of the last step; at rest the whole push), and its error.
   void publish(SimState& s) const {
     const Wall& wall = s.walls.list[std::size_t(index_)];
-    s.metrics["wall_normal_force_" + wall.name] = pushing_force(wall);
-    s.metrics["wall_force_error_" + wall.name] = pushing_force(wall) - target_;
+    s.metrics["wall_normal_force_" + wall.name] = held_;
+    s.metrics["wall_force_error_" + wall.name] = held_ - target_;
   }
 
   std::string pointer_, name_;
   int index_ = -1;
-  double target_ = 0, alpha_ = 0.05, max_speed_ = 0;
+  double target_ = 0, alpha_ = 0.05, max_speed_ = 0, held_ = 0;
 };
 
 }  // namespace grainlab::servo
@@ -87,7 +89,7 @@ static grainlab::PluginInfo info() {
       "a target normal force: v = alpha (F_target - F_el) / (k_w dt), capped at max_speed, k_w the wall's "
       "contact stiffness sum kn and F_el = sum kn d_n their elastic normal force; a wall without contacts "
       "approaches at max_speed. Publishes "
-      "wall_normal_force_<wall> (the grains' push, against the wall's normal: positive) and "
+      "wall_normal_force_<wall> (the elastic push the law holds, against the wall's normal: positive; at rest the whole push) and "
       "wall_force_error_<wall> (that minus the target).",
       {P("wall", ParamType::String, "", "name of the wall it moves"),
        P("force", ParamType::Number, "N", "target normal force of the grains on the wall (pushing: > 0)")
