@@ -22,11 +22,7 @@ void HertzMindlin::setup(Setup& s) {
   rescale_history = s.params.str("history_rotation") == "project_rescale";
   impact_speed_floor = s.params.num("impact_speed_floor");
   coulomb_on_total = s.params.str("coulomb_cap") == "total";
-  clipped_calibration = s.params.str("damping_calibration") == "clipped";
-  if (clipped_calibration && !limit_force)
-    throw InputError(s.params.pointer() +
-                     "/damping_calibration: \"clipped\" solves the damping for a normal force clipped at 0; "
-                     "set limit_force: true as well (or use \"unclipped\")");
+  clipped_calibration = read_clipped_calibration(s.params, limit_force);
 }
 
 // beta for a pair's restitution: LIGGGHTS' formula (exact while the force may turn

@@ -19,11 +19,7 @@ void LinearSpringDashpot::setup(Setup& s) {
   limit_force = s.params.flag("limit_force");
   tangential_damping = s.params.flag("tangential_damping");
   if (!(kn > 0)) throw InputError(s.params.pointer() + "/kn: must be > 0 N/m");
-  clipped_calibration = s.params.str("damping_calibration") == "clipped";
-  if (clipped_calibration && !limit_force)
-    throw InputError(s.params.pointer() +
-                     "/damping_calibration: \"clipped\" solves the damping for a normal force clipped at 0; "
-                     "set limit_force: true as well (or use \"unclipped\")");
+  clipped_calibration = read_clipped_calibration(s.params, limit_force);
 }
 
 std::vector<HistoryDecl> LinearSpringDashpot::history() const {

@@ -21,6 +21,7 @@
 
 #include "grainlab/errors.hpp"
 #include "grainlab/number_text.hpp"
+#include "grainlab/params.hpp"
 
 namespace grainlab::contact {
 
@@ -89,6 +90,16 @@ double solve_clipped_damping(double e, Rebound rebound, const std::string& where
     (rebound(mid) > e ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+// A model's damping_calibration parameter: true for "clipped", which needs limit_force.
+inline bool read_clipped_calibration(const Params& p, bool limit_force) {
+  const bool clipped = p.str("damping_calibration") == "clipped";
+  if (clipped && !limit_force)
+    throw InputError(p.pointer() +
+                     "/damping_calibration: \"clipped\" solves the damping for a normal force clipped at 0; "
+                     "set limit_force: true as well (or use \"unclipped\")");
+  return clipped;
 }
 
 // beta (<= 0, hertz_mindlin's convention) for which the clipped Hertz impact rebounds at e.
