@@ -51,6 +51,21 @@ void geometry(pugi::xml_node grid, const std::string& n3, const std::string& h5_
   data_item(g, n3, false, h5_name, base + "/position");
 }
 
+// A grid of `count` points (XDMF Polyvertex) on the connectivity dataset `vertices`; the
+// caller adds its geometry and attributes.
+pugi::xml_node point_grid(pugi::xml_node parent, const char* name, const std::string& count,
+                          const std::string& h5_name, const std::string& vertices) {
+  auto g = parent.append_child("Grid");
+  g.append_attribute("Name") = name;
+  g.append_attribute("GridType") = "Uniform";
+  auto t = g.append_child("Topology");
+  t.append_attribute("TopologyType") = "Polyvertex";
+  t.append_attribute("NumberOfElements") = count.c_str();
+  t.append_attribute("NodesPerElement") = "1";
+  data_item(t, count, true, h5_name, vertices);
+  return g;
+}
+
 // The fluid's rectilinear mesh (node coordinates per axis) with its cell-centred fields,
 // a second grid of the time step's spatial collection (docs/results.md). XDMF orders the
 // dimensions z, y, x, as the datasets are stored (cell c = i + nx (j + ny k)).
@@ -90,14 +105,7 @@ void step_grid(pugi::xml_node parent, const SnapshotRecord& s, const std::string
   if (s.fluid) fluid_grid(step, s, h5_name, base + "/fluid");
   if (s.particles == 0) return;  // nothing to draw; the time step stays listed
 
-  auto pg = step.append_child("Grid");
-  pg.append_attribute("Name") = "particles";
-  pg.append_attribute("GridType") = "Uniform";
-  auto pt = pg.append_child("Topology");
-  pt.append_attribute("TopologyType") = "Polyvertex";
-  pt.append_attribute("NumberOfElements") = n.c_str();
-  pt.append_attribute("NodesPerElement") = "1";
-  data_item(pt, n, true, h5_name, base + "/xdmf_vertices");
+  auto pg = point_grid(step, "particles", n, h5_name, base + "/xdmf_vertices");
   geometry(pg, n3, h5_name, base);
   attribute(pg, "id", "Scalar", "Node", n, true, h5_name, base + "/id");
   attribute(pg, "radius", "Scalar", "Node", n, false, h5_name, base + "/radius");
@@ -110,14 +118,7 @@ void step_grid(pugi::xml_node parent, const SnapshotRecord& s, const std::string
   if (s.wall_contacts > 0) {
     // Wall contacts as points at the contact points (their own geometry), with the force.
     const std::string w = std::to_string(s.wall_contacts), wb = base + "/wall_contacts";
-    auto wg = step.append_child("Grid");
-    wg.append_attribute("Name") = "wall_contacts";
-    wg.append_attribute("GridType") = "Uniform";
-    auto wt = wg.append_child("Topology");
-    wt.append_attribute("TopologyType") = "Polyvertex";
-    wt.append_attribute("NumberOfElements") = w.c_str();
-    wt.append_attribute("NodesPerElement") = "1";
-    data_item(wt, w, true, h5_name, wb + "/xdmf_vertices");
+    auto wg = point_grid(step, "wall_contacts", w, h5_name, wb + "/xdmf_vertices");
     auto geo = wg.append_child("Geometry");
     geo.append_attribute("GeometryType") = "XYZ";
     data_item(geo, w + " 3", false, h5_name, wb + "/point");
