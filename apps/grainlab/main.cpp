@@ -89,7 +89,11 @@ int main(int argc, char** argv) {
   run->add_option("file", file, "experiment document (.json or .xml)")->required();
   run->add_option("--out,-o", out_dir, "output directory (results.h5, checkpoints, log)")->capture_default_str();
   run->add_option("--set,-s", sets, "override a value: /json/pointer=value (repeatable)");
-  run->add_option("--threads,-j", threads, "OpenMP threads (0: OpenMP's default)")->check(CLI::NonNegativeNumber);
+  run->add_option("--threads,-j", threads, "OpenMP threads at most (0: OpenMP's default)")->check(CLI::NonNegativeNumber);
+  bool fixed_threads = false;
+  run->add_flag("--fixed-threads", fixed_threads,
+                "keep the thread count while other processes hold cores (default: fewer threads then, "
+                "the results do not depend on it)");
   run->add_option("--resume", resume, "checkpoint file to resume from");
   std::vector<std::string> allow_changed;
   bool allow_changes = false;
@@ -151,6 +155,7 @@ int main(int argc, char** argv) {
       RunOptions opt;
       opt.out_dir = out_dir;
       opt.threads = threads;
+      opt.adapt_threads = !fixed_threads;
       opt.resume = resume;
       opt.allow_changed = allow_changed;
       opt.allow_changes = allow_changes;

@@ -430,3 +430,34 @@ TEST(Scheduler, MidStageResumeIsBitIdenticalWithSinksInPhase) {
       EXPECT_TRUE(st == 6000 || st == 8600 || std::fmod(st - (st < 6000 ? 3000 : 6000), 70) == 0) << st;
   }
 }
+
+// The team size changes between steps while other processes hold cores
+// (thread_governor.hpp). Forced to switch between 1 and 2 threads every 7 steps, a run must
+// end bit for bit where a 1-thread run ends: a change of team size costs no reproducibility.
+TEST(Scheduler, ThreadChangesMidRunChangeNoBit) {
+  const auto one = tmpdir("threads1"), flip = tmpdir("threadsflip");
+  auto go = [](const fs::path& out, int threads, std::int64_t alternate) {
+    json doc = small_doc();
+    doc["stages"][0]["until"]["steps"] = 800;  // short: 2 threads on a loaded test machine are slow
+    doc["stages"][1]["until"]["time"] = 2e-4;
+    ASSERT_TRUE(validate_experiment(doc, test::registry()).empty());
+    RunOptions o;
+    o.out_dir = out.string();
+    o.quiet = true;
+    o.threads = threads;
+    o.adapt_threads = false;
+    o.alternate_threads_every = alternate;
+    run_experiment(doc, test::registry(), o);
+  };
+  go(one, 1, 0);
+  go(flip, 2, 7);
+  const auto a = detail::read_checkpoint((one / "checkpoint_2_calm.cbor").string());
+  const auto b = detail::read_checkpoint((flip / "checkpoint_2_calm.cbor").string());
+  expect_same_particles(a, b);
+  rt::File f((flip / "results.h5").string());
+  const auto mean = rt::read<double>(f.id, "/series/stages/mean_threads");
+  const auto changes = rt::read<double>(f.id, "/series/stages/thread_changes");
+  ASSERT_EQ(mean.size(), 3u);
+  EXPECT_NEAR(mean[0], 1.5, 0.01);  // half the steps at each size
+  EXPECT_GT(changes[0], 100);       // 800 steps / 7
+}

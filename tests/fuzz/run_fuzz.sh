@@ -43,7 +43,9 @@ for t in document checkpoint; do
   grep -E "^#[0-9]+" "$build/fuzz_$t.log" | tail -1 || true  # executions, coverage, corpus at the end
   grep -E "^(==[0-9]+==ERROR|SUMMARY|.*runtime error)" "$build/fuzz_$t.log" | sort | uniq -c || true
   if [ $rc -ne 0 ] || [ -n "$(ls -A "$findings")" ]; then
-    echo "fuzz_$t: FINDINGS in $findings (exit $rc)"
+    echo "fuzz_$t: FINDINGS in $findings (exit $rc):"
+    ls -l "$findings"
+    grep -E "^(INFO: Seed|==[0-9]+==ERROR|SUMMARY)|runtime error|#[0-9]+ 0x" "$build/fuzz_$t.log" | head -n 60 || true
     status=1
   else
     echo "fuzz_$t: no findings"

@@ -27,7 +27,11 @@ struct StageProbe {
 
 struct RunOptions {
   std::string out_dir = "out";
-  int threads = 0;             // 0: OpenMP default
+  int threads = 0;             // 0: OpenMP default; the most the run uses
+  // Fewer threads while other processes hold cores, back up when they leave (sampled twice
+  // a second; the results do not depend on it). false: --fixed-threads.
+  bool adapt_threads = true;
+  std::int64_t alternate_threads_every = 0;  // tests: switch 1 <-> threads every N steps
   std::string resume;          // checkpoint file to resume from ("" = fresh run)
   // A resume refuses an experiment whose physics differs from the checkpoint's
   // (docs/reliability.md) unless every difference lies at or below one of these pointers,

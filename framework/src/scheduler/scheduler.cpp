@@ -31,6 +31,7 @@
 #include "progress.hpp"
 #include "resume_check.hpp"
 #include "scene.hpp"
+#include "thread_governor.hpp"
 
 namespace grainlab {
 namespace {
@@ -240,12 +241,14 @@ void check_component_limits(const std::vector<Instance*>& active, const SimState
 
 void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt) {
   namespace fs = std::filesystem;
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
   fs::create_directories(opt.out_dir);
   const detail::FolderLock folder_lock(opt.out_dir);  // one run writes a folder at a time
   auto log = [&](const std::string& line) {
     if (!opt.quiet) std::cerr << "[grainlab] " << line << "\n";
   };
+  // The team follows the cores other processes leave free (thread_governor.hpp).
+  detail::ThreadGovernor threads(opt.threads > 0 ? opt.threads : omp_get_max_threads(), opt.adapt_threads,
+                                 opt.alternate_threads_every, log);
 
   SimState s;
   detail::build_scene(doc, s);
@@ -625,6 +628,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     });
 
     detail::Progress progress(s.stage, opt.quiet);
+    threads.stage_begin();
     const auto loop_t0 = std::chrono::steady_clock::now();
     const std::int64_t loop_step0 = s.step;
     auto fluid_seconds = [&] {
@@ -663,6 +667,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
                        "; results so far are in " + rec.path());
       }
       stepper.step();
+      threads.tick(s.step);
       // A metric the end condition reads must be published by then: the sinks that
       // publish at intervals have had kMetricGrace steps (a misspelled name never fires).
       if (s.stage_step == kMetricGrace) check_published();
@@ -710,7 +715,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
                        {"loop_time", stage_loop},
                        {"fluid_time", stage_fluid},
                        {"peak_rss", peak_rss_bytes()},
-                       {"threads", double(omp_get_max_threads())}});
+                       {"threads", double(threads.max_threads())},
+                       {"mean_threads", threads.mean_threads()},
+                       {"thread_changes", double(threads.changes())}});
     rec.snapshot(s, s.stage);
     rec.flush();
     if (checkpoints)
@@ -721,6 +728,9 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       << " s; neighbour rebuilds " << engine.stats().rebuilds << ", candidate pairs "
       << engine.stats().pairs << ", contacts " << engine.stats().contacts << " + "
       << engine.stats().wall_contacts << " on walls";
+    if (threads.changes() > 0)
+      o << "; OpenMP threads " << threads.mean_threads() << " on average (at most " << threads.max_threads()
+        << ", " << threads.changes() << " change(s) while other processes held cores)";
     log(o.str());
   }
   rec.flush();
