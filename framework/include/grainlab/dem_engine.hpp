@@ -5,6 +5,7 @@
 // Results do not depend on the thread count: every reduction has a fixed order.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "grainlab/component.hpp"
@@ -51,6 +52,14 @@ class DemEngine {
   // domain or an overlap above the allowed fraction.
   void check_health() const;
   void force_rebuild();            // next update_neighbours rebuilds (e.g. after generation)
+
+  // Bytes the engine's long-lived arrays hold (their capacity), by structure, in a fixed
+  // order: particles (the state's columns and fields), the Verlet candidates, the contact
+  // sets (one arena each, sized to the candidate count), the force pass's work arrays and
+  // the rest (positions at the last build, the j-side index). Transients of a neighbour
+  // build (the linked cells, the sort) are not included. For the memory accounting of
+  // docs/performance.md ("Memory and size"); cheap: no allocation beyond the result.
+  std::vector<std::pair<std::string, std::size_t>> memory_bytes() const;
 
   double kinetic_energy() const;   // translational + rotational
   double max_overlap_fraction() const;

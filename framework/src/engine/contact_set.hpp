@@ -55,6 +55,7 @@ class ContactSet {
   std::vector<double*> hist, hist_prev;  // [column] -> pair
 
   std::size_t capacity() const { return cap_; }
+  std::size_t bytes() const { return arena_ ? arena_bytes_ : 0; }  // the arena's size
   std::size_t columns() const { return hist.size(); }
 
   // Holds at least `cap` pairs and exactly `columns` history columns; keeps the pairs
@@ -86,7 +87,7 @@ class ContactSet {
   }
 
  private:
-  std::size_t cap_ = 0;
+  std::size_t cap_ = 0, arena_bytes_ = 0;
   std::unique_ptr<std::byte[]> arena_;
 
   static constexpr double* ContactSet::*kGeometryAndOutputs[20] = {
@@ -135,6 +136,7 @@ class ContactSet {
     hist.swap(h);
     hist_prev.swap(hp);
     arena_ = std::move(arena);
+    arena_bytes_ = cursor + kLine;
     cap_ = cap;
     n = keep;
   }

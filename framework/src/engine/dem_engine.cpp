@@ -210,6 +210,32 @@ void DemEngine::check_health() const {
 
 void DemEngine::force_rebuild() { impl_->need_build = true; }
 
+std::vector<std::pair<std::string, std::size_t>> DemEngine::memory_bytes() const {
+  const Impl& m = *impl_;
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  const Particles& P = m.s.particles;
+  std::size_t particles = cap(P.id) + cap(P.x) + cap(P.y) + cap(P.z) + cap(P.vx) + cap(P.vy) +
+                          cap(P.vz) + cap(P.wx) + cap(P.wy) + cap(P.wz) + cap(P.fx) + cap(P.fy) +
+                          cap(P.fz) + cap(P.tx) + cap(P.ty) + cap(P.tz) + cap(P.radius) +
+                          cap(P.mass) + cap(P.inertia) + cap(P.inv_mass) + cap(P.inv_inertia) +
+                          cap(P.material);
+  for (const auto& f : P.fields)
+    for (const auto& c : f.columns) particles += cap(c);
+  auto candidates = [&](const detail::Candidates& c) {
+    return cap(c.start) + cap(c.i) + cap(c.j) + cap(c.pair_type) + cap(c.slot);
+  };
+  const std::size_t work = cap(m.xr) + cap(m.pk) + cap(m.touch_pp) + cap(m.touch_pw) +
+                           cap(m.count_pp) + cap(m.count_pw) + cap(m.src_pp) + cap(m.src_pw) +
+                           cap(m.loads) + cap(m.chunk_worst);
+  const std::size_t rest = cap(m.pj_start) + cap(m.pj_list) + cap(m.pj_owner) + cap(m.x0) +
+                           cap(m.y0) + cap(m.z0);
+  return {{"particles", particles},
+          {"candidates", candidates(m.pp_cand) + candidates(m.pw_cand)},
+          {"contact_sets", m.pp.bytes() + m.pw.bytes()},
+          {"force_work", work},
+          {"other", rest}};
+}
+
 double DemEngine::kinetic_energy() const {
   // Fixed blocks summed in order: the same value for any thread count.
   const Particles& P = impl_->s.particles;

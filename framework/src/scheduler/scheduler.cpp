@@ -18,6 +18,7 @@
 #include <iostream>
 #include <limits>
 #include <set>
+#include <iomanip>
 #include <sstream>
 
 #include "checkpoint.hpp"
@@ -722,6 +723,17 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       << engine.stats().pairs << ", contacts " << engine.stats().contacts << " + "
       << engine.stats().wall_contacts << " on walls";
     log(o.str());
+    // Where the memory is (docs/performance.md, "Memory and size"): the engine's arrays by
+    // structure, against the process's peak resident set.
+    std::ostringstream mem;
+    mem << std::fixed << std::setprecision(1) << "engine arrays (MB):";
+    std::size_t engine_total = 0;
+    for (const auto& [name, bytes] : engine.memory_bytes()) {
+      mem << " " << name << " " << double(bytes) / 1e6 << ",";
+      engine_total += bytes;
+    }
+    mem << " total " << double(engine_total) / 1e6 << "; peak RSS " << peak_rss_bytes() / 1e6;
+    log(mem.str());
   }
   rec.flush();
   // The last line: throughput of the stepping loops (output and set-up excluded).
