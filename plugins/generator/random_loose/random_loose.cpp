@@ -135,7 +135,7 @@ PluginInfo info() {
       "generator/random_loose", "1.0",
       "Loose random non-overlapping spheres in a box, diameters from a PSD table (percent "
       "passing by mass). Built-in PSDs: nevada_sand_x10 (0.75-2.5 mm), uniform_1mm.",
-      {P("count", ParamType::Integer, "1", "number of particles (at most 1e8: about 0.5 kB each with their contacts)").min(1).max(1e8),
+      {P("count", ParamType::Integer, "1", "number of particles (at most 1e8; a run holds about 0.4 kB per particle and 0.3 kB per Verlet candidate pair, docs/performance.md)").min(1).max(1e8),
        P("psd", ParamType::String, "", "built-in particle size distribution").def("nevada_sand_x10")
            .choices({"nevada_sand_x10", "uniform_1mm"}),
        P("psd_table", ParamType::NumberArray, "m, %",

@@ -1,0 +1,1 @@
+grainlab_add_plugin(generator/lattice SOURCES lattice.cpp)
