@@ -6,6 +6,8 @@
 // count given, the run also takes only the cores that are free then (1 thread: 4.1-4.3 s).
 #include "busy_machine.hpp"
 
+#include "../../framework/src/scheduler/thread_governor.hpp"  // machine_procs_running
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,18 +19,6 @@
 
 namespace grainlab::cli {
 namespace {
-
-// Runnable tasks on the machine now, this process included (/proc/stat's procs_running).
-int procs_running() {
-  std::ifstream in("/proc/stat");
-  std::string key;
-  long value = 0;
-  while (in >> key) {
-    if (key == "procs_running" && in >> value) return int(value);
-    in.ignore(1 << 20, '\n');
-  }
-  return 0;
-}
 
 // The thread count asked for on the command line (-j/--threads N), else OMP_NUM_THREADS,
 // else the cores; 0 means OpenMP's default (the cores).
@@ -57,7 +47,7 @@ void wait_passively_if_busy(int argc, char** argv) {
   const long threads = threads_asked(argc, argv);
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
   if (threads == 1 || (threads == 0 && cores <= 1)) return;
-  const int running = procs_running();
+  const int running = detail::machine_procs_running();  // this process included
   if (running <= 1) return;
   setenv("GOMP_SPINCOUNT", "100", 1);
   // No thread count asked for: as many threads as cores are free (the results do not

@@ -201,15 +201,15 @@ TEST(Lattice, BadInputNamesTheParameter) {
   p = lattice("fcc", {2, 2, 2}, 1.0);
   p.erase("diameter");
   EXPECT_NE(error_of(p).find("/diameter"), std::string::npos) << error_of(p);
-  // a cell without an upper z wall and no box: asks for lo and hi
+  // no cuboid cell (a scene without all six walls) and no box: asks for lo and hi
   SimState s;
   add_sand(s);
   cube_walls(s, kL);
-  s.walls.cell.index[2][1] = -1;
+  s.walls.cell.present = false;
   auto c = make_component("generator/lattice", lattice("fcc", {2, 2, 2}, 1.0), s);
   try {
     dynamic_cast<Generator&>(*c).generate(s);
-    ADD_FAILURE() << "no error without a z_hi wall";
+    ADD_FAILURE() << "no error without a cell";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/lo"), std::string::npos) << e.what();
   }

@@ -1,1 +1,1 @@
-grainlab_add_plugin(generator/lattice SOURCES lattice.cpp)
+grainlab_add_plugin(generator/lattice SOURCES lattice.cpp LIBRARIES grainlab_generator_common)

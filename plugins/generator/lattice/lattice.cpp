@@ -11,6 +11,7 @@
 #include <string>
 
 #include "grainlab/errors.hpp"
+#include "grainlab/generator/box.hpp"
 #include "grainlab/plugin.hpp"
 
 namespace {
@@ -39,34 +40,14 @@ class Lattice : public Generator {
     jitter_ = s.params.num("jitter");
     seed_ = static_cast<std::uint64_t>(s.params.integer("seed"));
     material_ = s.params.str("material");
-    if (s.params.has("lo") && !s.params.nums("lo").empty()) {
-      lo_ = s.params.nums("lo");
-      hi_ = s.params.nums("hi");
-      if (lo_.size() != 3 || hi_.size() != 3)
-        throw InputError(ptr_ + "/lo: lo and hi need 3 numbers each");
-      for (int a = 0; a < 3; ++a)
-        if (!(hi_[a] > lo_[a])) throw InputError(ptr_ + "/hi: must exceed lo on every axis");
-    }
+    box_.read(s.params, ptr_);
   }
 
   void generate(SimState& s) override {
     const int mat = s.materials.index(material_);
     if (mat < 0) throw InputError(ptr_ + "/material: unknown material '" + material_ + "'");
     const double rho = s.materials.get(static_cast<std::size_t>(mat), "density");
-    std::array<double, 3> lo{}, hi{};
-    if (!lo_.empty()) {
-      for (int a = 0; a < 3; ++a) { lo[a] = lo_[a]; hi[a] = hi_[a]; }
-    } else if (s.walls.cell.present) {
-      for (int a = 0; a < 3; ++a) {
-        if (s.walls.cell.index[a][0] < 0 || s.walls.cell.index[a][1] < 0)
-          throw InputError(ptr_ + "/lo: the cell has no wall on one side of axis " +
-                           std::string(1, "xyz"[a]) + "; give the box as lo and hi");
-        lo[a] = s.walls.lo(a);
-        hi[a] = s.walls.hi(a);
-      }
-    } else {
-      throw InputError(ptr_ + "/lo: no cuboid cell in the scene; give the box as lo and hi");
-    }
+    const auto [lo, hi] = box_.corners(s, ptr_);
     const double d = diameter_, r = 0.5 * d;
     // cubic lattice constant: the nearest neighbours sit at a (sc) or a / sqrt(2) (fcc)
     const double a_lat = spacing_ * d * (fcc_ ? std::sqrt(2.0) : 1.0);
@@ -109,7 +90,7 @@ class Lattice : public Generator {
   std::array<long long, 3> count_{};
   double diameter_ = 0, spacing_ = 1, jitter_ = 0;
   std::uint64_t seed_ = 1;
-  std::vector<double> lo_, hi_;
+  generator::Box box_;  // lo/hi, else the cell
 };
 
 PluginInfo info() {

@@ -1,1 +1,1 @@
-grainlab_add_plugin(generator/random_loose SOURCES random_loose.cpp psd.cpp)
+grainlab_add_plugin(generator/random_loose SOURCES random_loose.cpp psd.cpp LIBRARIES grainlab_generator_common)

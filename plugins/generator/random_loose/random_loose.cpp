@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "grainlab/errors.hpp"
+#include "grainlab/generator/box.hpp"
 #include "grainlab/plugin.hpp"
 #include "psd.hpp"
 
@@ -43,28 +44,14 @@ class RandomLoose : public Generator {
     if (auto err = psd::check(table_); !err.empty())
       throw InputError(ptr_ + (!table_from_builtin_ ? "/psd_table: " : "/psd: ") + err);
     scale_ = s.params.num("scale");
-    if (s.params.has("lo") && !s.params.nums("lo").empty()) {
-      lo_ = s.params.nums("lo");
-      hi_ = s.params.nums("hi");
-      if (lo_.size() != 3 || hi_.size() != 3)
-        throw InputError(ptr_ + "/lo: lo and hi need 3 numbers each");
-      for (int a = 0; a < 3; ++a)
-        if (!(hi_[a] > lo_[a])) throw InputError(ptr_ + "/hi: must exceed lo on every axis");
-    }
+    box_.read(s.params, ptr_);
   }
 
   void generate(SimState& s) override {
     const int mat = s.materials.index(material_);
     if (mat < 0) throw InputError(ptr_ + "/material: unknown material '" + material_ + "'");
     const double rho = s.materials.get(static_cast<std::size_t>(mat), "density");
-    std::array<double, 3> lo{}, hi{};
-    if (!lo_.empty()) {
-      for (int a = 0; a < 3; ++a) { lo[a] = lo_[a]; hi[a] = hi_[a]; }
-    } else if (s.walls.cell.present) {
-      for (int a = 0; a < 3; ++a) { lo[a] = s.walls.lo(a); hi[a] = s.walls.hi(a); }
-    } else {
-      throw InputError(ptr_ + "/lo: no cuboid cell in the scene; give the box as lo and hi");
-    }
+    const auto [lo, hi] = box_.corners(s, ptr_);
     psd::Sampler sampler(table_);
     std::mt19937_64 rng(seed_);
     std::vector<double> radii(static_cast<std::size_t>(count_));
@@ -126,7 +113,7 @@ class RandomLoose : public Generator {
   std::uint64_t seed_ = 0;
   double scale_ = 1;
   psd::Table table_;
-  std::vector<double> lo_, hi_;
+  generator::Box box_;  // lo/hi, else the cell
   bool table_from_builtin_ = false;
 };
 
