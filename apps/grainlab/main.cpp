@@ -7,6 +7,8 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -220,7 +222,12 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const OutputError& e) {  // disk full, quota, file size limit: exit 3
     std::cerr << "run failed: " << e.what() << "\n";
-    return 3;
+    // A results file whose write failed inside HDF5 stays in HDF5's tables (its descriptor
+    // on /dev/null): HDF5's shutdown at exit would crash closing it (SIGSEGV in
+    // H5F__close_cb, FullDisk.WithoutTheReservationHdf5sFailedWriteKeepsTheLastFlush).
+    // Everything of ours is closed by now: leave without the exit handlers.
+    std::fflush(nullptr);
+    std::_Exit(3);
   } catch (const RunError& e) {
     std::cerr << "run failed: " << e.what() << "\n";
     return 1;

@@ -39,10 +39,12 @@ struct Child {
   std::string log;
 };
 
-// Runs ARGV with its files limited to `limit` bytes, stdout and stderr into `log`.
-Child run_limited(std::vector<std::string> argv, rlim_t limit, const fs::path& log) {
+// Runs ARGV with its files limited to `limit` bytes, stdout and stderr into `log`, with
+// the environment variable `env` (NAME=VALUE) set when given.
+Child run_limited(std::vector<std::string> argv, rlim_t limit, const fs::path& log, const char* env = nullptr) {
   const pid_t pid = fork();
   if (pid == 0) {
+    if (env) ::putenv(const_cast<char*>(env));
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(fd, 1);
     ::dup2(fd, 2);
@@ -62,10 +64,11 @@ Child run_limited(std::vector<std::string> argv, rlim_t limit, const fs::path& l
   return c;
 }
 
-}  // namespace
-
-TEST(FullDisk, AFailedResultsWriteStopsTheRunAndKeepsWhatWasWritten) {
-  const fs::path dir = fs::temp_directory_path() / ("grainlab_full_disk_" + std::to_string(::getpid()));
+// A run under a 4 MB file size limit: exit 3 with `cause` and the advice in the message,
+// and what was written before the failure reads back: every series column whole, every
+// snapshot the file lists complete.
+void expect_run_stops_and_file_reads(const char* name, const char* env, const char* cause) {
+  const fs::path dir = fs::temp_directory_path() / (std::string(name) + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "doc.json") << kDoc;
@@ -73,33 +76,69 @@ TEST(FullDisk, AFailedResultsWriteStopsTheRunAndKeepsWhatWasWritten) {
   const rlim_t kLimit = 4 << 20;  // results.h5 comes near it after some 50 snapshots
   const Child c = run_limited({GRAINLAB_BINARY_DIR "/bin/grainlab", "run", (dir / "doc.json").string(), "-q", "-j1",
                                "--out", out.string()},
-                              kLimit, dir / "log.txt");
+                              kLimit, dir / "log.txt", env);
   ASSERT_TRUE(WIFEXITED(c.status)) << "killed by signal " << WTERMSIG(c.status) << ":\n" << c.log;
   EXPECT_EQ(WEXITSTATUS(c.status), 3) << c.log;
   EXPECT_NE(c.log.find("results.h5"), std::string::npos) << c.log;
+  EXPECT_NE(c.log.find(cause), std::string::npos) << c.log;
   EXPECT_NE(c.log.find("File too large"), std::string::npos) << c.log;
   EXPECT_NE(c.log.find("Free space"), std::string::npos) << c.log;
   EXPECT_LE(fs::file_size(out / "results.h5"), kLimit);
 
-  // What was written before the failure reads back: every series column whole, every
-  // snapshot the file lists complete.
   rt::File f((out / "results.h5").string());
   const auto steps = rt::read<double>(f.id, "/series/macro/time");
   const auto p = rt::read<double>(f.id, "/series/macro/sigma_1");
   EXPECT_GT(steps.size(), 100u);
   EXPECT_EQ(p.size(), steps.size());
   for (std::size_t k = 1; k < steps.size(); ++k) ASSERT_NEAR(steps[k] - steps[k - 1], 5 * 2e-6, 1e-12) << k;
-  std::size_t snapshots = 0;
+  // A snapshot is complete when its `contacts` attribute, written last, is there (what
+  // the XDMF index and a resume go by); at most the last one may be cut short.
+  std::size_t snapshots = 0, cut = 0;
   for (int k = 0; k < 1000; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "/snapshots/%05d", k);
-    if (!rt::exists(f.id, name)) break;
-    const auto pos = rt::read<double>(f.id, std::string(name) + "/position");
-    EXPECT_EQ(pos.size(), 3u * 400u) << name;
+    char snap[32];
+    std::snprintf(snap, sizeof snap, "/snapshots/%05d", k);
+    if (!rt::exists(f.id, snap)) break;
+    double contacts = -1;
+    try {
+      contacts = rt::attr_double(f.id, snap, "contacts");
+    } catch (const std::runtime_error&) {
+      ++cut;
+      continue;
+    }
+    EXPECT_EQ(cut, 0u) << snap << " follows a snapshot cut short";
+    const auto pos = rt::read<double>(f.id, std::string(snap) + "/position");
+    EXPECT_EQ(pos.size(), 3u * 400u) << snap;
+    EXPECT_GE(contacts, 0.0);
     ++snapshots;
   }
+  EXPECT_LE(cut, 1u);
   EXPECT_GT(snapshots, 3u);
+  // the XDMF index lists complete ones only: all of them, or all but the last when the
+  // failure came between the snapshot's attributes and its index entry
+  std::ifstream xdmf(out / "snapshots.xdmf");
+  const std::string text((std::istreambuf_iterator<char>(xdmf)), {});
+  std::size_t listed = 0;
+  for (std::size_t at = text.find("results.h5:/snapshots/"); at != std::string::npos;
+       at = text.find("results.h5:/snapshots/", at + 1))
+    listed = std::max(listed, std::size_t(std::stoul(text.substr(at + 22, 5))) + 1);
+  EXPECT_LE(listed, snapshots);
+  EXPECT_GE(listed + 1, snapshots);
   fs::remove_all(dir);
+}
+
+}  // namespace
+
+// The reservation ahead of each write (posix_fallocate) sees the limit first.
+TEST(FullDisk, AFailedResultsWriteStopsTheRunAndKeepsWhatWasWritten) {
+  expect_run_stops_and_file_reads("grainlab_full_disk", nullptr, "no room to write");
+}
+
+// Without the reservation (a file system without fallocate) the write fails inside HDF5:
+// the fallback points the file's descriptor at /dev/null so that neither the close nor
+// HDF5's shutdown writes the half-done metadata over the last flushed state.
+TEST(FullDisk, WithoutTheReservationHdf5sFailedWriteKeepsTheLastFlush) {
+  static char env[] = "GRAINLAB_TEST_NO_RESERVATION=1";
+  expect_run_stops_and_file_reads("grainlab_full_disk_unreserved", env, "failed");
 }
 
 // A checkpoint that cannot be written whole is an error, and the checkpoint of that name

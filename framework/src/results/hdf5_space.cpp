@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <sys/stat.h>
 
@@ -43,6 +44,10 @@ std::uint64_t Hdf5Recorder::Impl::pending_bytes() const {
 void Hdf5Recorder::Impl::reserve(std::uint64_t bytes, const std::string& what) {
   if (failed)
     throw OutputError(file_path + ": not written (" + what + ") after an earlier failed write");
+  // Tests only: no reservation, as on a file system without fallocate, so that a failure
+  // reaches HDF5 and the fallback below (FullDisk.WithoutTheReservationHdf5sFailedWriteKeepsTheLastFlush).
+  static const bool unreserved = std::getenv("GRAINLAB_TEST_NO_RESERVATION") != nullptr;
+  if (unreserved) return;
   const int fd = file_descriptor(file.get());
   haddr_t eoa = 0;
   if (fd < 0 || H5Fget_eoa(file.get(), &eoa) < 0) {
