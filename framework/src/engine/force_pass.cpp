@@ -11,11 +11,8 @@
 // Loops run flat over pairs (no short per-particle loops: their exits mispredict). Each
 // particle's force is summed in the same order whatever the thread count: gravity,
 // external loads (particle fields), pairs as i, pairs as j, walls.
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <exception>
 
 #include "engine_impl.hpp"
@@ -38,29 +35,6 @@ void pack_particles(const Particles& P, double* __restrict xr, double* __restric
     double* r = xr + 4 * a;
     r[0] = P.x[a]; r[1] = P.y[a]; r[2] = P.z[a]; r[3] = P.radius[a];
   }
-}
-
-// This thread's contiguous range of chunks [c0, c1) for a loop whose work up to chunk c is
-// cost(c) (non-decreasing, cost(0) = 0): about equal work per thread. A split by particle
-// count left the thread with a settled packing's loose top waiting at the barriers. Each
-// thread finds its own bounds (no sync); the chunks' results do not depend on which thread
-// computes them, so the split changes no bit.
-template <class Cost>
-std::pair<std::size_t, std::size_t> balanced_range(std::size_t chunks, Cost cost) {
-  const int T = omp_get_num_threads(), t = omp_get_thread_num();
-  if (T <= 1) return {0, chunks};
-  const std::uint64_t total = cost(chunks);
-  auto bound = [&](int k) -> std::size_t {
-    if (k >= T) return chunks;
-    const std::uint64_t target = total * std::uint64_t(k) / std::uint64_t(T);
-    std::size_t lo = 0, hi = chunks;  // first c with cost(c) >= target
-    while (lo < hi) {
-      const std::size_t mid = (lo + hi) / 2;
-      if (cost(mid) < target) lo = mid + 1; else hi = mid;
-    }
-    return lo;
-  };
-  return {bound(t), bound(t + 1)};
 }
 
 // Lists candidates [k0, k1) that touch into T (from T[k0] on); returns how many. A pair
@@ -164,19 +138,14 @@ void DemEngine::Impl::forces() {
     pack_particles(P, xr.data(), pk.data(), kPart);
 
     // ---- detect --------------------------------------------------------------------
-    // work: the candidates, plus a little per particle
-    auto first = [&](std::size_t c) { return std::min(n, c * kChunk); };
-    const auto [d0, d1] = balanced_range(chunks, [&](std::size_t c) {
-      return std::uint64_t(pst[first(c)]) + wst[first(c)] + first(c) / 4;
-    });  // (the packing loop's barrier is behind us)
-    for (std::size_t c = d0; c < d1; ++c) {
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
       count_pp[c + 1] = detect_pairs(pst[a0], pst[a1], xr.data(), pp_cand.i.data(),
                                      pp_cand.j.data(), pp_cand.slot.data(), touch_pp.data());
       count_pw[c + 1] = detect_walls(wst[a0], wst[a1], xr.data(), pw_cand.i.data(),
                                      pw_cand.j.data(), W, pw_cand.slot.data(), touch_pw.data());
     }
-#pragma omp barrier
 
 #pragma omp single
     {
@@ -195,11 +164,8 @@ void DemEngine::Impl::forces() {
 
     // ---- contact: geometry, history, models, loads -----------------------------------
     ContactBatch slice_pp = s.pp, slice_pw = s.pw;  // per-thread views, reused
-    // work: the touching pairs (geometry, models, loads), plus a little per particle
-    const auto [k0, k1] = balanced_range(chunks, [&](std::size_t c) {
-      return std::uint64_t(count_pp[c]) + count_pw[c] + first(c) / 4;
-    });
-    for (std::size_t c = k0; c < k1; ++c) {
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
       const std::uint32_t q0 = count_pp[c], q1 = count_pp[c + 1];
       const std::uint32_t w0 = count_pw[c], w1 = count_pw[c + 1];
@@ -351,12 +317,8 @@ void DemEngine::Impl::forces() {
       double *__restrict FX = P.fx.data(), *__restrict FY = P.fy.data(),
              *__restrict FZ = P.fz.data(), *__restrict TX = P.tx.data(),
              *__restrict TY = P.ty.data(), *__restrict TZ = P.tz.data();
-      // work: the candidates as j and the wall contacts
-      const auto [g0, g1] = balanced_range(chunks, [&](std::size_t c) {
-        return std::uint64_t(pj_start[first(c)]) + count_pw[c] + first(c) / 4;
-      });
-#pragma omp barrier
-      for (std::size_t c = g0; c < g1; ++c) {
+#pragma omp for schedule(static)
+      for (std::size_t c = 0; c < chunks; ++c) {
         const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
         for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
           const std::uint32_t a = PO[e];
