@@ -78,11 +78,13 @@ constexpr int kLoggedChanges = 4;     // per run; later changes only in the stag
 
 ThreadGovernor::ThreadGovernor(int max_threads, bool adapt, std::int64_t alternate_every,
                                std::function<void(const std::string&)> log)
-    : max_(std::max(1, max_threads)), adapt_(adapt && max_threads > 1),
+    : before_(omp_get_max_threads()), max_(std::max(1, max_threads)), adapt_(adapt && max_threads > 1),
       alternate_every_(alternate_every), log_(std::move(log)),
       choice_(usable_cores(), max_, max_) {
   omp_set_num_threads(max_);
 }
+
+ThreadGovernor::~ThreadGovernor() { omp_set_num_threads(before_); }
 
 void ThreadGovernor::stage_begin() {
   steps_ = thread_steps_ = 0;

@@ -39,6 +39,9 @@ class ThreadGovernor {
   // 1 and max_threads every that many steps instead of sampling the machine.
   ThreadGovernor(int max_threads, bool adapt, std::int64_t alternate_every,
                  std::function<void(const std::string&)> log);
+  ~ThreadGovernor();  // gives the caller back the thread count it had
+  ThreadGovernor(const ThreadGovernor&) = delete;
+  ThreadGovernor& operator=(const ThreadGovernor&) = delete;
   void stage_begin();
   void tick(std::int64_t step);  // after each step
   // Over the stage so far: steps per thread, averaged; and how often the size changed.
@@ -48,6 +51,7 @@ class ThreadGovernor {
 
  private:
   void set(int n, std::int64_t step, int others);
+  int before_;  // the caller's omp_get_max_threads()
   int max_;
   bool adapt_;
   std::int64_t alternate_every_;
