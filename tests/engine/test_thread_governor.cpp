@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "../../framework/src/scheduler/thread_governor.hpp"
 
@@ -56,7 +57,7 @@ TEST(ThreadChoice, ThisProcessIsSeenRunning) {
   EXPECT_GE(grainlab::detail::usable_cores(), 1);
 }
 
-// A 2-thread run while another process spins on a core: the run must drop to one thread
+// A 2-thread run while other processes spin on all cores but one: the run must drop to one thread
 // within about a second (without it, its barriers wait for a descheduled thread) and say so.
 TEST(ThreadGovernor, ARunDropsAThreadWhenAnotherProcessTakesACore) {
   if (grainlab::detail::usable_cores() < 2) GTEST_SKIP() << "needs 2 cores";
@@ -70,10 +71,15 @@ TEST(ThreadGovernor, ARunDropsAThreadWhenAnotherProcessTakesACore) {
     "components": [{"id": "gen", "plugin": "generator/random_loose", "params": {"count": 1500, "psd": "uniform_1mm"}},
                    {"id": "hertz", "plugin": "contact/hertz_mindlin"}],
     "stages": [{"name": "s", "components": ["gen", "hertz"], "until": {"steps": 8000}}]})";
-  const pid_t busy = fork();  // holds a core for the test's length
-  if (busy == 0) {
-    volatile unsigned long spin = 0;
-    for (;;) spin = spin + 1;
+  // busy loops on all cores but one, for the test's length: one core stays free
+  std::vector<pid_t> busy;
+  for (int k = 1; k < grainlab::detail::usable_cores(); ++k) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      volatile unsigned long spin = 0;
+      for (;;) spin = spin + 1;
+    }
+    busy.push_back(pid);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   // OMP_WAIT_POLICY set: the start-up check stays out, libgomp spins as by default
@@ -85,8 +91,10 @@ TEST(ThreadGovernor, ARunDropsAThreadWhenAnotherProcessTakesACore) {
   char buf[4096];
   while (std::size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
   const int st = pclose(p);
-  kill(busy, SIGKILL);
-  waitpid(busy, nullptr, 0);
+  for (const pid_t pid : busy) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
   ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << text;
   EXPECT_NE(text.find("other task(s) running: 1 OpenMP thread(s) from step"), std::string::npos) << text;
   EXPECT_NE(text.find("OpenMP threads "), std::string::npos) << text;  // the stage's summary
