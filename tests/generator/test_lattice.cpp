@@ -55,6 +55,16 @@ std::string error_of(json params) {
   return "";
 }
 
+// An engine on the lattice in `s` with `models`, after one step of 1 us.
+std::unique_ptr<DemEngine> one_step(SimState& s, const Models& models) {
+  s.dt = 1e-6;
+  auto engine = std::make_unique<DemEngine>(s, EngineOptions{});
+  engine->set_contact_models(models.list());
+  engine->setup_forces();
+  engine->step();
+  return engine;
+}
+
 }  // namespace
 
 TEST(Lattice, Counts) {
@@ -128,12 +138,9 @@ TEST(Lattice, EngineFindsTwelveContactsPerInteriorFccSphere) {
   // nothing touches the walls (the lattice is centred with room to spare).
   SimState s;
   fill(s, lattice("fcc", {5, 5, 5}, 0.999));
-  s.dt = 1e-6;
   const auto models = make_models(s, true);
-  DemEngine engine(s, EngineOptions{});
-  engine.set_contact_models(models.list());
-  engine.setup_forces();
-  engine.step();
+  const auto stepped = one_step(s, models);
+  DemEngine& engine = *stepped;
   const auto& P = s.particles;
   const auto expected = neighbours_within(P, kD);
   std::size_t pairs = 0;
@@ -172,12 +179,9 @@ TEST(Lattice, EngineFindsTwelveContactsPerInteriorFccSphere) {
 TEST(Lattice, NoContactsAboveUnitSpacing) {
   SimState s;
   fill(s, lattice("fcc", {4, 4, 4}, 1.05));
-  s.dt = 1e-6;
   const auto models = make_models(s, false);
-  DemEngine engine(s, EngineOptions{});
-  engine.set_contact_models(models.list());
-  engine.setup_forces();
-  engine.step();
+  const auto stepped = one_step(s, models);
+  DemEngine& engine = *stepped;
   EXPECT_EQ(engine.stats().contacts, 0u);
   EXPECT_GT(engine.stats().pairs, 0u);  // the skin still lists the neighbours
 }

@@ -44,9 +44,7 @@ class Lattice : public Generator {
   }
 
   void generate(SimState& s) override {
-    const int mat = s.materials.index(material_);
-    if (mat < 0) throw InputError(ptr_ + "/material: unknown material '" + material_ + "'");
-    const double rho = s.materials.get(static_cast<std::size_t>(mat), "density");
+    const auto [mat, rho] = generator::grain_material(s, material_, ptr_);
     const auto [lo, hi] = box_.corners(s, ptr_);
     const double d = diameter_, r = 0.5 * d;
     // cubic lattice constant: the nearest neighbours sit at a (sc) or a / sqrt(2) (fcc)
@@ -80,7 +78,7 @@ class Lattice : public Generator {
                                     origin[2] + (static_cast<double>(k) + basis[b][2]) * a_lat};
             if (reach > 0)
               for (double& c : p) c += reach * u(rng);
-            s.particles.add(id++, p[0], p[1], p[2], r, rho, static_cast<std::uint16_t>(mat));
+            s.particles.add(id++, p[0], p[1], p[2], r, rho, mat);
           }
   }
 

@@ -48,9 +48,7 @@ class RandomLoose : public Generator {
   }
 
   void generate(SimState& s) override {
-    const int mat = s.materials.index(material_);
-    if (mat < 0) throw InputError(ptr_ + "/material: unknown material '" + material_ + "'");
-    const double rho = s.materials.get(static_cast<std::size_t>(mat), "density");
+    const auto [mat, rho] = generator::grain_material(s, material_, ptr_);
     const auto [lo, hi] = box_.corners(s, ptr_);
     psd::Sampler sampler(table_);
     std::mt19937_64 rng(seed_);
@@ -104,7 +102,7 @@ class RandomLoose : public Generator {
     }
     for (std::size_t q = 0; q < pos.size(); ++q)
       s.particles.add(base_id + static_cast<std::int64_t>(q), pos[q][0], pos[q][1], pos[q][2],
-                      radii[q], rho, static_cast<std::uint16_t>(mat));
+                      radii[q], rho, mat);
   }
 
  private:

@@ -1,6 +1,8 @@
 #pragma once
-// The box a generator fills: `lo` and `hi` when given, else the scene's cuboid cell.
+// What the generators share: the box they fill (`lo` and `hi` when given, else the
+// scene's cuboid cell) and the material of their grains.
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,5 +38,17 @@ struct Box {
     return {l, h};
   }
 };
+
+// The material a generator gives its grains: its index and density, or an error naming
+// `ptr`/material when the scene has no material of that name.
+struct GrainMaterial {
+  std::uint16_t index;
+  double density;
+};
+inline GrainMaterial grain_material(const SimState& s, const std::string& name, const std::string& ptr) {
+  const int mat = s.materials.index(name);
+  if (mat < 0) throw InputError(ptr + "/material: unknown material '" + name + "'");
+  return {static_cast<std::uint16_t>(mat), s.materials.get(static_cast<std::size_t>(mat), "density")};
+}
 
 }  // namespace grainlab::generator
