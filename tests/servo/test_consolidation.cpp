@@ -76,11 +76,14 @@ TEST(Consolidation, ReachesInteriorTarget) {
   // 0.64 lies on the path of the shared consolidation (interior 0.669 at mu_s 0.3, 0.618 at
   // 0.07), so the servo has to lower mu_s a few times and stop within e_tol (0.005) above
   // the target; and not denser than e0 - e_tol (the servo's "denser than e0" warning).
+  // This 400-grain sample collapses between mu_s 0.14 and 0.13 (e drops 0.016-0.027 in
+  // one cut); with cuts of 15 % where the cut lands depends on the round-off of the force
+  // sums (an 0.137 -> 0.117 cut reached 0.626), so the test cuts by 10 %.
   SimState s = rig::loose_sample(400, 7);
   constexpr double kTarget = 0.64;
   std::vector<std::string> log;
   auto servo = rig::make("servo/isotropic_consolidation",
-                         {{"p", rig::kP}, {"e0", kTarget}, {"mu_start", 0.3}, {"mu_factor", 0.85}},
+                         {{"p", rig::kP}, {"e0", kTarget}, {"mu_start", 0.3}, {"mu_factor", 0.9}},
                          s, {{"contact", rig::hertz()}}, &log);
   rig::Runner r(s, {rig::hertz()});
   servo->stage_begin(s);

@@ -14,21 +14,34 @@ namespace grainlab::detail {
 
 inline constexpr std::uint32_t kNoParticle = 0xffffffffu;
 
-// Verlet candidates in CSR by particle: row a lists a's partners (particles of higher id,
-// ascending index; or walls, ascending). slot[k] is 1 + the pair's position in the last
-// force pass's contact set, 0 if it did not touch: how a contact finds its history and
-// how the gather finds a pair's loads.
+// Verlet candidates in CSR by particle: row a lists a's partners (particle pairs: the
+// partners of higher index, ascending; walls: ascending). A particle pair's roles i and j
+// (what the contact models see) go by global id, so a spatial re-sort never swaps them;
+// its row is the lower index of the two, so every pair a chunk of particles is partner
+// in lies in that chunk's rows or earlier ones. slot[k] is 1 + the pair's position in
+// the last force pass's contact set, 0 if it did not touch: how a contact finds its
+// history and how the gather finds a pair's loads.
 struct Candidates {
   std::vector<std::uint32_t> start{0};  // particles + 1
-  std::vector<std::uint32_t> i;         // the row's particle (flat loops need no rows)
-  std::vector<std::uint32_t> j;         // partner particle, or wall index
+  std::vector<std::uint32_t> i;         // role i (lower id); for walls, the row's particle
+  std::vector<std::uint32_t> j;         // role j (higher id), or wall index
   std::vector<std::uint16_t> pair_type;
   std::vector<std::uint32_t> slot;
   std::size_t size() const { return j.size(); }
-  // the candidate of row a with partner b, or -1
+  // a particle pair's row and its other particle
+  std::uint32_t row(std::size_t k) const { return std::min(i[k], j[k]); }
+  std::uint32_t partner(std::size_t k) const { return std::max(i[k], j[k]); }
+  // the particle pair (a, b) in these roles, or -1
   long find(std::uint32_t a, std::uint32_t b) const {
+    const std::uint32_t r = std::min(a, b);
+    for (std::uint32_t k = start[r]; k < start[r + 1]; ++k)
+      if (i[k] == a && j[k] == b) return k;
+    return -1;
+  }
+  // the wall candidate of particle a with wall w, or -1
+  long find_wall(std::uint32_t a, std::uint32_t w) const {
     for (std::uint32_t k = start[a]; k < start[a + 1]; ++k)
-      if (j[k] == b) return k;
+      if (j[k] == w) return k;
     return -1;
   }
 };

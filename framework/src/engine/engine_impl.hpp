@@ -25,6 +25,10 @@ struct DemEngine::Impl {
   detail::ContactSet pp, pw;            // touching pairs of the last force pass
   // pairs in which a particle is j, as a CSR of candidate indices (ascending: fixed order)
   std::vector<std::uint32_t> pj_start, pj_list, pj_owner;
+  // per chunk: the lowest chunk holding a pair whose j is in it. A thread that did the
+  // contact work of chunks [gather_from[c], c] itself can gather chunk c at once, while
+  // its loads are still in cache (force_pass.cpp).
+  std::vector<std::uint32_t> gather_from;
   std::vector<double> x0, y0, z0;  // positions at the last build
   std::vector<double> wall_offset0;  // wall offsets at the last build
   std::vector<std::array<double, 3>> wall_n0, wall_point0;  // and their planes (checkpoints)
@@ -57,6 +61,7 @@ struct DemEngine::Impl {
   void build();
   void carry_history(const std::vector<std::uint32_t>* order);
   void reserve_pair_storage();
+  void index_gather_sources();
 
   // force_pass.cpp
   void forces();

@@ -4,16 +4,21 @@
 //   (serial) a prefix sum gives each chunk its first place in the step's compact contact set
 //   contact  per chunk: the touching pairs' geometry and carried history are written into
 //            the contact set, the contact models run on the chunk's slice (one call per
-//            model per chunk), and each pair's load is added to its particle i (which the
-//            chunk owns) and packed into a record for its particle j
-//   gather   per chunk: its particles add the records of the pairs they are j in, then
-//            their wall contacts
+//            model per chunk), and each pair's load on its row's particle (the lower
+//            index, which the chunk owns) is added, the load on its partner packed into a
+//            record
+//   gather   per chunk: its particles add the records of the pairs they are partner in,
+//            then their wall contacts. A pair's row is never after its partner's, so a
+//            thread gathers a chunk right after its contact work once the rows it needs
+//            are its own, and the rest after a barrier.
 // Loops run flat over pairs (no short per-particle loops: their exits mispredict). Each
 // particle's force is summed in the same order whatever the thread count: gravity,
-// external loads (particle fields), pairs as i, pairs as j, walls.
+// external loads (particle fields), pairs in its row, pairs it is partner in, walls.
 #include <algorithm>
 #include <cmath>
 #include <exception>
+
+#include <omp.h>
 
 #include "engine_impl.hpp"
 #include "grainlab/errors.hpp"
@@ -133,6 +138,35 @@ void DemEngine::Impl::forces() {
   std::exception_ptr error;
   std::size_t error_chunk = chunks;
 
+  // pairs a particle is partner in (their records, in candidate order; record 0 for those
+  // not touching), then walls: the rest of chunk c's particles' loads
+  auto gather = [&](std::size_t c) {
+    const double* __restrict L = loads.data();
+    const std::uint32_t* __restrict slot = pp_cand.slot.data();
+    const std::uint32_t* __restrict PJ = pj_list.data();
+    const std::uint32_t* __restrict PO = pj_owner.data();
+    double *__restrict FX = P.fx.data(), *__restrict FY = P.fy.data(),
+           *__restrict FZ = P.fz.data(), *__restrict TX = P.tx.data(),
+           *__restrict TY = P.ty.data(), *__restrict TZ = P.tz.data();
+    const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+    for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
+      const std::uint32_t a = PO[e];
+      const double* o = L + std::size_t(slot[PJ[e]]) * kLoad;  // 0: zero record
+      FX[a] += o[0]; FY[a] += o[1]; FZ[a] += o[2];
+      TX[a] += o[3]; TY[a] += o[4]; TZ[a] += o[5];
+    }
+    for (std::uint32_t q = count_pw[c]; q < count_pw[c + 1]; ++q) {
+      const std::uint32_t a = pw.i[q];
+      const double ra = P.radius[a];
+      const double nx = pw.nx[q], ny = pw.ny[q], nz = pw.nz[q];
+      const double ftx = pw.ftx[q], fty = pw.fty[q], ftz = pw.ftz[q];
+      FX[a] += pw.fn[q] * nx + ftx; FY[a] += pw.fn[q] * ny + fty; FZ[a] += pw.fn[q] * nz + ftz;
+      TX[a] += -ra * (ny * ftz - nz * fty) + pw.mx[q];
+      TY[a] += -ra * (nz * ftx - nx * ftz) + pw.my[q];
+      TZ[a] += -ra * (nx * fty - ny * ftx) + pw.mz[q];
+    }
+  };
+
 #pragma omp parallel
   {
     pack_particles(P, xr.data(), pk.data(), kPart);
@@ -162,10 +196,17 @@ void DemEngine::Impl::forces() {
       bind_batches();
     }
 
-    // ---- contact: geometry, history, models, loads -----------------------------------
+    // ---- contact: geometry, history, models, loads; and gather where it can ---------
+    // Each thread takes one contiguous range of chunks [c_lo, c_hi), in order. A chunk
+    // whose pairs as j all come from chunks in [c_lo, c] is gathered right after its own
+    // contact work, its partners' records still in cache; the others after the barrier.
+    // Either way a particle's load is summed in the same order.
     ContactBatch slice_pp = s.pp, slice_pw = s.pw;  // per-thread views, reused
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t nt = std::size_t(omp_get_num_threads()), tid = std::size_t(omp_get_thread_num());
+    const std::size_t share = chunks / nt, extra = chunks % nt;
+    const std::size_t c_lo = tid * share + std::min(tid, extra);
+    const std::size_t c_hi = c_lo + share + (tid < extra ? 1 : 0);
+    for (std::size_t c = c_lo; c < c_hi; ++c) {
       const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
       const std::uint32_t q0 = count_pp[c], q1 = count_pp[c + 1];
       const std::uint32_t w0 = count_pw[c], w1 = count_pw[c + 1];
@@ -294,50 +335,31 @@ void DemEngine::Impl::forces() {
         for (std::uint32_t q = q0; q < q1; ++q) {
           const double nx = pp.nx[q], ny = pp.ny[q], nz = pp.nz[q], fn = pp.fn[q];
           const double ftx = pp.ftx[q], fty = pp.fty[q], ftz = pp.ftz[q];
-          // torque on i: -R_i n x ft + m; on j (force -ft at x_j + R_j n): -R_j n x ft - m
+          // force on i: fn n + ft, on j its opposite; torque on i: -R_i n x ft + m, on j
+          // (force -ft at x_j + R_j n): -R_j n x ft - m
+          const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
           const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-          const std::uint32_t a = pp.i[q];
+          const std::uint32_t a = pp.i[q], b = pp.j[q];
           const double ri = R[std::size_t(a) * kPart + 3];
-          const double rj = R[std::size_t(pp.j[q]) * kPart + 3];
-          FX[a] += fn * nx + ftx; FY[a] += fn * ny + fty; FZ[a] += fn * nz + ftz;
-          TX[a] += -ri * cx + pp.mx[q]; TY[a] += -ri * cy + pp.my[q]; TZ[a] += -ri * cz + pp.mz[q];
+          const double rj = R[std::size_t(b) * kPart + 3];
+          const double tix = -ri * cx + pp.mx[q], tiy = -ri * cy + pp.my[q], tiz = -ri * cz + pp.mz[q];
+          const double tjx = -rj * cx - pp.mx[q], tjy = -rj * cy - pp.my[q], tjz = -rj * cz - pp.mz[q];
+          // the row's particle (the lower index, this chunk's) takes its load here; the
+          // partner's goes into the pair's record
+          const bool i_row = a < b;
+          const std::uint32_t r = i_row ? a : b;
+          FX[r] += i_row ? fx : -fx; FY[r] += i_row ? fy : -fy; FZ[r] += i_row ? fz : -fz;
+          TX[r] += i_row ? tix : tjx; TY[r] += i_row ? tiy : tjy; TZ[r] += i_row ? tiz : tjz;
           double* o = L + std::size_t(q + 1) * kLoad;
-          o[0] = fn * nx + ftx; o[1] = fn * ny + fty; o[2] = fn * nz + ftz;
-          o[3] = -rj * cx - pp.mx[q]; o[4] = -rj * cy - pp.my[q]; o[5] = -rj * cz - pp.mz[q];
+          o[0] = i_row ? -fx : fx; o[1] = i_row ? -fy : fy; o[2] = i_row ? -fz : fz;
+          o[3] = i_row ? tjx : tix; o[4] = i_row ? tjy : tiy; o[5] = i_row ? tjz : tiz;
         }
       }
+      if (gather_from[c] >= c_lo) gather(c);
     }
-
-    // ---- gather: pairs as j, then walls --------------------------------------------
-    {
-      const double* __restrict L = loads.data();
-      const std::uint32_t* __restrict slot = pp_cand.slot.data();
-      const std::uint32_t* __restrict PJ = pj_list.data();
-      const std::uint32_t* __restrict PO = pj_owner.data();
-      double *__restrict FX = P.fx.data(), *__restrict FY = P.fy.data(),
-             *__restrict FZ = P.fz.data(), *__restrict TX = P.tx.data(),
-             *__restrict TY = P.ty.data(), *__restrict TZ = P.tz.data();
-#pragma omp for schedule(static)
-      for (std::size_t c = 0; c < chunks; ++c) {
-        const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
-        for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
-          const std::uint32_t a = PO[e];
-          const double* o = L + std::size_t(slot[PJ[e]]) * kLoad;  // 0: zero record
-          FX[a] -= o[0]; FY[a] -= o[1]; FZ[a] -= o[2];
-          TX[a] += o[3]; TY[a] += o[4]; TZ[a] += o[5];
-        }
-        for (std::uint32_t q = count_pw[c]; q < count_pw[c + 1]; ++q) {
-          const std::uint32_t a = pw.i[q];
-          const double ra = P.radius[a];
-          const double nx = pw.nx[q], ny = pw.ny[q], nz = pw.nz[q];
-          const double ftx = pw.ftx[q], fty = pw.fty[q], ftz = pw.ftz[q];
-          FX[a] += pw.fn[q] * nx + ftx; FY[a] += pw.fn[q] * ny + fty; FZ[a] += pw.fn[q] * nz + ftz;
-          TX[a] += -ra * (ny * ftz - nz * fty) + pw.mx[q];
-          TY[a] += -ra * (nz * ftx - nx * ftz) + pw.my[q];
-          TZ[a] += -ra * (nx * fty - ny * ftx) + pw.mz[q];
-        }
-      }
-    }
+#pragma omp barrier
+    for (std::size_t c = c_lo; c < c_hi; ++c)
+      if (gather_from[c] < c_lo) gather(c);
   }
   if (error) std::rethrow_exception(error);
 

@@ -45,6 +45,7 @@ void DemEngine::Impl::build() {
     pp_cand = {}; pw_cand = {};
     pp.n = pw.n = 0;
     pj_start.assign(1, 0); pj_list.clear(); pj_owner.clear();
+    gather_from.clear();
     reserve_pair_storage();
     need_build = false;
     return;
@@ -121,7 +122,7 @@ void DemEngine::Impl::build() {
           const long cc = (z * dims[1] + y) * dims[0] + x;
           for (std::uint32_t q = cstart[cc]; q < cstart[cc + 1]; ++q) {
             const std::uint32_t b = clist[q];
-            if (P.id[b] <= P.id[a]) continue;  // half list by global id
+            if (b <= a) continue;  // half list: the pair's row is its lower index
             const double ex = P.x[a] - P.x[b], ey = P.y[a] - P.y[b], ez = P.z[a] - P.z[b];
             const double cut = P.radius[a] + P.radius[b] + skin;
             if (ex * ex + ey * ey + ez * ez < cut * cut) fn(b);
@@ -162,19 +163,24 @@ void DemEngine::Impl::build() {
     if (first < last) {
       std::copy(buf.begin(), buf.end(), C.j.begin() + C.start[first]);
       for (std::size_t a = first; a < last; ++a) {
-        // within one particle, partners by index: locality and a fixed order
+        // within one particle, partners by index: locality and a fixed order; the roles
+        // i and j by global id, so a re-sort never swaps them (history keeps its sign)
         std::sort(C.j.begin() + C.start[a], C.j.begin() + C.start[a + 1]);
         for (std::size_t q = C.start[a]; q < C.start[a + 1]; ++q) {
-          C.i[q] = static_cast<std::uint32_t>(a);
-          C.pair_type[q] = static_cast<std::uint16_t>(P.material[a] * nmat + P.material[C.j[q]]);
+          const std::uint32_t b = C.j[q];
+          const bool a_first = P.id[a] < P.id[b];
+          C.i[q] = a_first ? static_cast<std::uint32_t>(a) : b;
+          C.j[q] = a_first ? b : static_cast<std::uint32_t>(a);
+          C.pair_type[q] = static_cast<std::uint16_t>(P.material[C.i[q]] * nmat + P.material[C.j[q]]);
         }
       }
     }
   }
   C.slot.assign(npairs, 0);
-  // CSR of pairs by their j particle (pair indices ascending: fixed gather order).
+  // CSR of pairs by their partner, the particle that is not the row's (pair indices
+  // ascending: fixed gather order).
   pj_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < npairs; ++k) ++pj_start[C.j[k] + 1];
+  for (std::size_t k = 0; k < npairs; ++k) ++pj_start[C.partner(k) + 1];
   for (std::size_t a = 0; a < n; ++a) pj_start[a + 1] += pj_start[a];
   pj_list.resize(npairs);
   pj_owner.resize(npairs);
@@ -184,8 +190,9 @@ void DemEngine::Impl::build() {
     std::vector<std::uint32_t> fill(pj_start.begin(), pj_start.end() - 1);
     for (std::size_t a = 0; a < n; ++a)
       for (std::uint32_t k = C.start[a]; k < C.start[a + 1]; ++k)
-        pj_list[fill[C.j[k]]++] = k;
+        pj_list[fill[C.partner(k)]++] = k;
   }
+  index_gather_sources();
 
   // Particle-wall candidates, grouped by particle, walls ascending.
   const auto& W = s.walls.list;
@@ -245,7 +252,7 @@ void DemEngine::Impl::carry_history(const std::vector<std::uint32_t>* order) {
       if (set.i[q] == kNoParticle || set.i[q] >= n) { set.i[q] = kNoParticle; continue; }
       const std::uint32_t a = renumber(set.i[q]);
       const std::uint32_t b = wall ? set.j[q] : renumber(set.j[q]);
-      const long k = cand.find(a, b);
+      const long k = wall ? cand.find_wall(a, b) : cand.find(a, b);
       if (k < 0) { set.i[q] = kNoParticle; continue; }
       cand.slot[k] = static_cast<std::uint32_t>(q + 1);
       set.i[q] = a;
@@ -254,6 +261,19 @@ void DemEngine::Impl::carry_history(const std::vector<std::uint32_t>* order) {
   };
   carry(pp, pp_cand, false);
   carry(pw, pw_cand, true);
+}
+
+void DemEngine::Impl::index_gather_sources() {
+  const std::size_t n = s.particles.size();
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  gather_from.resize(chunks);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::uint32_t lowest = static_cast<std::uint32_t>(c);  // its own rows
+    const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+    for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e)
+      lowest = std::min(lowest, static_cast<std::uint32_t>(pp_cand.row(pj_list[e]) / kChunk));
+    gather_from[c] = lowest;
+  }
 }
 
 void DemEngine::Impl::reserve_pair_storage() {
