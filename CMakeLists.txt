@@ -12,6 +12,9 @@ endif()
 # with them GCC can neither vectorise a loop containing std::sqrt nor compute both sides of
 # a select (the contact kernels). Neither changes IEEE rounding: results stay bitwise.
 add_compile_options(-fno-math-errno -fno-trapping-math)
+# No a * b + c contracted into FMA: the hot loops are compiled for several vector levels
+# (grainlab/simd.hpp), the wider ones with FMA available, and must round alike.
+add_compile_options(-ffp-contract=off)
 # Sanitizer builds (CMakePresets.json "asan-ubsan", .ci/sanitize): every target, the plugins
 # included, so that a plugin's fault is caught in the plugin. UBSan findings are errors.
 set(GRAINLAB_SANITIZE "" CACHE STRING "sanitizers for every target, e.g. address,undefined (empty: none)")

@@ -2,9 +2,12 @@
 // history rotation, error messages, slicing independence, time-step estimates,
 // and the linear spring-dashpot's restitution and duration.
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "contact_fixture.hpp"
+#include "grainlab/simd.hpp"
 
 namespace {
 
@@ -36,6 +39,24 @@ struct Owned {
     for (auto* v : {&fn, &ftx, &fty, &ftz, &mx, &my, &mz, &kn}) std::fill(v->begin(), v->end(), 0.0);
   }
 };
+
+// n touching pairs (particles 2k, 2k + 1) in random directions, speeds and spins, with
+// random springs: some stick, some slide, some roll on their cap.
+Owned random_batch(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Owned o(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    o.i[k] = 2 * k; o.j[k] = 2 * k + 1;
+    double x = u(rng), y = u(rng), z = u(rng), l = std::sqrt(x * x + y * y + z * z);
+    o.nx[k] = x / l; o.ny[k] = y / l; o.nz[k] = z / l;
+    o.ov[k] = 1e-6 * (1.01 + u(rng));  // all touching, as the engine hands them
+    o.vx[k] = u(rng); o.vy[k] = u(rng); o.vz[k] = u(rng);
+    o.wx[k] = 100 * u(rng); o.wy[k] = 100 * u(rng); o.wz[k] = 100 * u(rng);
+    for (auto& h : o.hist) h[k] = 1e-7 * u(rng);
+  }
+  return o;
+}
 
 const ct::json kSand = {{"E", 1e8}, {"nu", 0.3}, {"restitution", 0.5}, {"mu_s", 0.4},
                         {"mu_r", 0.3}, {"eta_r", 0.2}, {"beta_r", 0.3}};
@@ -169,18 +190,7 @@ TEST(Kernels, SlicedBatchGivesTheSameResults) {
   hm.m->materials_changed(sc.s.materials, sc.s.walls);
   ep.m->materials_changed(sc.s.materials, sc.s.walls);
   auto run = [&](std::size_t slice) {
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(-1, 1);
-    Owned o(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      o.i[k] = 2 * k; o.j[k] = 2 * k + 1;
-      double x = u(rng), y = u(rng), z = u(rng), l = std::sqrt(x * x + y * y + z * z);
-      o.nx[k] = x / l; o.ny[k] = y / l; o.nz[k] = z / l;
-      o.ov[k] = 1e-6 * (1.01 + u(rng));  // all touching, as the engine hands them
-      o.vx[k] = u(rng); o.vy[k] = u(rng); o.vz[k] = u(rng);
-      o.wx[k] = 100 * u(rng); o.wy[k] = 100 * u(rng); o.wz[k] = 100 * u(rng);
-      for (auto& h : o.hist) h[k] = 1e-7 * u(rng);
-    }
+    Owned o = random_batch(n, 3);
     const ContactBatch whole = o.bind(&sc.s.particles, 1e-6);
     for (int s = 0; s < 3; ++s) {
       o.zero_outputs();
@@ -208,6 +218,71 @@ TEST(Kernels, SlicedBatchGivesTheSameResults) {
   EXPECT_EQ(a.mz, c.mz);
   EXPECT_EQ(a.hist, c.hist);
   EXPECT_NE(a.mz[5], 0.0);
+}
+
+TEST(Kernels, EveryVectorLevelGivesTheSameBits) {
+  // The kernels run at the widest vector level the CPU has (grainlab/simd.hpp; a model
+  // reads GRAINLAB_SIMD when it is made). Each lane does the scalar operations and nothing
+  // is contracted into FMA, so every level must give the baseline's bits: all eight
+  // Hertz-Mindlin variants and EPSD rolling, 1,003 pairs (the odd tail takes the
+  // remainder loops), two steps. Levels above this CPU's are refused, by name.
+  using grainlab::SimdLevel;
+  ct::Scene sc;
+  sc.material("sand", kSand);
+  const std::size_t n = 1003;
+  for (std::size_t a = 0; a < 2 * n; ++a) sc.sphere(a, {0, 0, 0}, 1e-3, 2500, 0);
+  const SimdLevel best = grainlab::simd_level_supported();
+  std::printf("  this CPU: %s\n", grainlab::simd_name(best));
+  auto run = [&](SimdLevel level, const ct::json& params) {
+    setenv("GRAINLAB_SIMD", grainlab::simd_name(level), 1);
+    auto hm = ct::make_model("contact/hertz_mindlin", params, sc.s);
+    auto ep = ct::make_model("contact/epsd_rolling", ct::json::object(), sc.s);
+    unsetenv("GRAINLAB_SIMD");
+    hm.m->materials_changed(sc.s.materials, sc.s.walls);
+    ep.m->materials_changed(sc.s.materials, sc.s.walls);
+    Owned o = random_batch(n, 11);
+    ContactBatch b = o.bind(&sc.s.particles, 1e-6);
+    for (int s = 0; s < 2; ++s) {
+      o.zero_outputs();
+      hm.m->compute(b, 0);
+      ep.m->compute(b, 3);
+    }
+    return o;
+  };
+  int compared = 0;
+  for (bool limit : {false, true})
+    for (const char* rotation : {"project", "project_rescale"})
+      for (const char* cap : {"elastic", "total"}) {
+        const ct::json params = {{"limit_force", limit}, {"history_rotation", rotation},
+                                 {"coulomb_cap", cap}};
+        const Owned base = run(SimdLevel::baseline, params);
+        for (SimdLevel level : {SimdLevel::avx2, SimdLevel::avx512}) {
+          if (int(level) > int(best)) continue;
+          const Owned o = run(level, params);
+          SCOPED_TRACE(std::string(grainlab::simd_name(level)) + " " + params.dump());
+          EXPECT_EQ(o.fn, base.fn);
+          EXPECT_EQ(o.ftx, base.ftx); EXPECT_EQ(o.fty, base.fty); EXPECT_EQ(o.ftz, base.ftz);
+          EXPECT_EQ(o.mx, base.mx); EXPECT_EQ(o.my, base.my); EXPECT_EQ(o.mz, base.mz);
+          EXPECT_EQ(o.kn, base.kn);
+          EXPECT_EQ(o.hist, base.hist);
+          ++compared;
+        }
+      }
+  std::printf("  %d level-variant pairs compared bitwise\n", compared);
+  if (best == SimdLevel::baseline) GTEST_SKIP() << "this CPU has no AVX2: one level only";
+  // a level the CPU lacks is an error naming the variable
+  if (best != SimdLevel::avx512) {
+    setenv("GRAINLAB_SIMD", "avx512", 1);
+    EXPECT_THROW(grainlab::simd_level(), grainlab::InputError);
+  }
+  setenv("GRAINLAB_SIMD", "sse5", 1);
+  try {
+    grainlab::simd_level();
+    ADD_FAILURE() << "GRAINLAB_SIMD=sse5 accepted";
+  } catch (const grainlab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("GRAINLAB_SIMD=sse5"), std::string::npos) << e.what();
+  }
+  unsetenv("GRAINLAB_SIMD");
 }
 
 TEST(Kernels, CriticalTimeSteps) {

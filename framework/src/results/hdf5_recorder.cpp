@@ -1,6 +1,7 @@
 // results.h5: time series, arrays, attributes, run metadata, durability (flush).
 // Layout and reading recipes: docs/results.md.
 #include "grainlab/hdf5_recorder.hpp"
+#include "grainlab/simd.hpp"
 #include "grainlab/utc_time.hpp"
 
 #include <set>
@@ -362,6 +363,8 @@ void Hdf5Recorder::write_metadata(const json& resolved_config, const json& plugi
   h5::write_attr(meta.get(), h5::has_attr(meta.get(), "created") ? "resumed" : "created",
                  iso_time_utc());
   h5::write_attr(meta.get(), "hostname", host_name());
+  // the hot loops' vector level (same bits at every level; for the timings)
+  h5::write_attr(meta.get(), "simd_level", std::string(simd_name(simd_level())));
   impl_->flush_file();
   });
 }

@@ -53,7 +53,8 @@ namespace {
 // each lane does the scalar formulas' operations, so results do not depend on the width.
 // Returns whether some pair had no normal stiffness (those pairs are left untouched).
 template <bool Wall>
-bool epsd_kernel(ContactBatch& b, std::size_t base, const EpsdPair* __restrict tab) {
+[[gnu::always_inline]] inline bool epsd_loop(ContactBatch& b, std::size_t base,
+                                             const EpsdPair* __restrict tab) {
   double* __restrict hx = b.history[base].data();
   double* __restrict hy = b.history[base + 1].data();
   double* __restrict hz = b.history[base + 2].data();
@@ -114,6 +115,24 @@ bool epsd_kernel(ContactBatch& b, std::size_t base, const EpsdPair* __restrict t
   return bad != 0;
 }
 
+// the loop compiled at each vector level (grainlab/simd.hpp)
+template <bool Wall>
+GRAINLAB_TARGET_AVX512 bool epsd_avx512(ContactBatch& b, std::size_t base, const EpsdPair* tab) {
+  return epsd_loop<Wall>(b, base, tab);
+}
+template <bool Wall>
+GRAINLAB_TARGET_AVX2 bool epsd_avx2(ContactBatch& b, std::size_t base, const EpsdPair* tab) {
+  return epsd_loop<Wall>(b, base, tab);
+}
+template <bool Wall>
+bool epsd_kernel(SimdLevel level, ContactBatch& b, std::size_t base, const EpsdPair* tab) {
+  switch (level) {
+    case SimdLevel::avx512: return epsd_avx512<Wall>(b, base, tab);
+    case SimdLevel::avx2: return epsd_avx2<Wall>(b, base, tab);
+    default: return epsd_loop<Wall>(b, base, tab);
+  }
+}
+
 }  // namespace
 
 void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
@@ -122,8 +141,8 @@ void EpsdRolling::compute(ContactBatch& b, std::size_t base) {
     throw RunError("contact/epsd_rolling: batch has " + std::to_string(b.n_materials) +
                    " materials, the model's tables " + std::to_string(n_mat_));
   if (!b.particles) throw RunError("contact/epsd_rolling: the batch carries no particles");
-  const bool bad = b.wall ? epsd_kernel<true>(b, base, pairs_.data())
-                          : epsd_kernel<false>(b, base, pairs_.data());
+  const bool bad = b.wall ? epsd_kernel<true>(simd, b, base, pairs_.data())
+                          : epsd_kernel<false>(simd, b, base, pairs_.data());
   if (!bad) return;
   std::size_t k = 0;
   while (k < b.n && (b.kn[k] > 0 || !(b.overlap[k] > 0))) ++k;

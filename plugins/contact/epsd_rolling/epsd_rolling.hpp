@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "grainlab/component.hpp"
+#include "grainlab/simd.hpp"
 
 namespace grainlab::contact {
 
@@ -25,6 +26,7 @@ class EpsdRolling : public ContactModel {
 
   RollingStiffness stiffness = RollingStiffness::Epsd;
   double c_r = 0;  // used with RollingStiffness::Coefficient
+  SimdLevel simd = simd_level();  // the kernel's vector width (same bits at every level)
 
   const std::vector<EpsdPair>& table() const { return pairs_; }
 

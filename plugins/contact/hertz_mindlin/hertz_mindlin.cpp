@@ -73,7 +73,8 @@ namespace {
 // selects instead of branches so the compiler vectorises it (`omp simd`); every lane does
 // the same operations as the scalar formulas, so results do not depend on the vector width.
 template <bool Limit, bool Rescale, bool CapTotal>
-void hertz_kernel(ContactBatch& b, std::size_t base, const HertzPair* __restrict tab) {
+[[gnu::always_inline]] inline void hertz_loop(ContactBatch& b, std::size_t base,
+                                              const HertzPair* __restrict tab) {
   double* __restrict hx = b.history[base].data();
   double* __restrict hy = b.history[base + 1].data();
   double* __restrict hz = b.history[base + 2].data();
@@ -160,6 +161,24 @@ void hertz_kernel(ContactBatch& b, std::size_t base, const HertzPair* __restrict
   }
 }
 
+// the loop compiled at each vector level (grainlab/simd.hpp)
+template <bool L, bool R, bool C>
+GRAINLAB_TARGET_AVX512 void hertz_avx512(ContactBatch& b, std::size_t base, const HertzPair* tab) {
+  hertz_loop<L, R, C>(b, base, tab);
+}
+template <bool L, bool R, bool C>
+GRAINLAB_TARGET_AVX2 void hertz_avx2(ContactBatch& b, std::size_t base, const HertzPair* tab) {
+  hertz_loop<L, R, C>(b, base, tab);
+}
+template <bool L, bool R, bool C>
+void hertz_kernel(SimdLevel level, ContactBatch& b, std::size_t base, const HertzPair* tab) {
+  switch (level) {
+    case SimdLevel::avx512: hertz_avx512<L, R, C>(b, base, tab); break;
+    case SimdLevel::avx2: hertz_avx2<L, R, C>(b, base, tab); break;
+    default: hertz_loop<L, R, C>(b, base, tab); break;
+  }
+}
+
 }  // namespace
 
 void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
@@ -171,14 +190,14 @@ void HertzMindlin::compute(ContactBatch& b, std::size_t base) {
   const HertzPair* tab = pairs_.data();
   const int variant = (limit_force ? 4 : 0) + (rescale_history ? 2 : 0) + (coulomb_on_total ? 1 : 0);
   switch (variant) {
-    case 0: hertz_kernel<false, false, false>(b, base, tab); break;
-    case 1: hertz_kernel<false, false, true>(b, base, tab); break;
-    case 2: hertz_kernel<false, true, false>(b, base, tab); break;
-    case 3: hertz_kernel<false, true, true>(b, base, tab); break;
-    case 4: hertz_kernel<true, false, false>(b, base, tab); break;
-    case 5: hertz_kernel<true, false, true>(b, base, tab); break;
-    case 6: hertz_kernel<true, true, false>(b, base, tab); break;
-    default: hertz_kernel<true, true, true>(b, base, tab); break;
+    case 0: hertz_kernel<false, false, false>(simd, b, base, tab); break;
+    case 1: hertz_kernel<false, false, true>(simd, b, base, tab); break;
+    case 2: hertz_kernel<false, true, false>(simd, b, base, tab); break;
+    case 3: hertz_kernel<false, true, true>(simd, b, base, tab); break;
+    case 4: hertz_kernel<true, false, false>(simd, b, base, tab); break;
+    case 5: hertz_kernel<true, false, true>(simd, b, base, tab); break;
+    case 6: hertz_kernel<true, true, false>(simd, b, base, tab); break;
+    default: hertz_kernel<true, true, true>(simd, b, base, tab); break;
   }
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "grainlab/component.hpp"
+#include "grainlab/simd.hpp"
 
 namespace grainlab::contact {
 
@@ -37,6 +38,7 @@ class HertzMindlin : public ContactModel {
   bool coulomb_on_total = false;   // cap elastic + damping (LIGGGHTS caps the elastic part)
   double impact_speed_floor = 1.0; // m/s, lowest impact speed the Hertz estimate assumes
   bool clipped_calibration = false;  // damping solved for the clipped force (needs limit_force)
+  SimdLevel simd = simd_level();     // the kernel's vector width (same bits at every level)
 
   const std::vector<HertzPair>& table() const { return pairs_; }
 
