@@ -4,10 +4,12 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 
 #include "engine_fixture.hpp"
 #include "grainlab/errors.hpp"
+#include "grainlab/simd.hpp"
 
 using namespace grainlab;
 using namespace grainlab::test;
@@ -71,6 +73,25 @@ TEST(Engine, ResultsDoNotDependOnThreadCount) {
   ASSERT_GT(a.engine->stats().contacts, 15u);
   const auto xa = a.by_id(), xb = b.by_id();
   for (std::size_t k = 0; k < xa.size(); ++k) ASSERT_EQ(xa[k], xb[k]) << "entry " << k;
+}
+
+TEST(Engine, ResultsDoNotDependOnTheVectorLevel) {
+  // The contact kernels run at the CPU's widest vector level (grainlab/simd.hpp), each
+  // lane doing the scalar operations, no FMA: a whole run at the baseline level (SSE2)
+  // and one at the widest must agree bit for bit, walls and rolling included.
+  const SimdLevel best = simd_level_supported();
+  if (best == SimdLevel::baseline) GTEST_SKIP() << "this CPU has no AVX2: one level only";
+  omp_set_num_threads(1);
+  setenv("GRAINLAB_SIMD", "baseline", 1);
+  Scene a(EngineOptions{});
+  unsetenv("GRAINLAB_SIMD");
+  a.run(400);
+  Scene b(EngineOptions{});  // the widest level
+  b.run(400);
+  ASSERT_GT(a.engine->stats().contacts, 15u);
+  EXPECT_EQ(a.engine->stats().contacts, b.engine->stats().contacts);
+  const auto xa = a.by_id(), xb = b.by_id();
+  for (std::size_t k = 0; k < xa.size(); ++k) ASSERT_EQ(xa[k], xb[k]) << "entry " << k << ", " << simd_name(best);
 }
 
 TEST(Engine, HistorySurvivesRebuildAndReorder) {
