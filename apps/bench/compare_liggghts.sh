@@ -123,3 +123,4 @@ print(f"time ratio grainlab / LIGGGHTS: {statistics.median(q):.3f} ({min(q):.3f}
 print(f"1-minute load before the pairs: {min(r[3] for r in rows):.2f}-{max(r[3] for r in rows):.2f}")
 EOF
 echo "CPU: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) logical CPU(s) available"
+echo "$("$grainlab" --version) ${GRAINLAB_SIMD:+(GRAINLAB_SIMD=$GRAINLAB_SIMD)}"

@@ -18,6 +18,7 @@
 #include <grainlab/experiment.hpp>
 #include <grainlab/registry.hpp>
 #include <grainlab/scheduler.hpp>
+#include <grainlab/simd.hpp>
 #include <grainlab/sweep.hpp>
 #include <grainlab/version.hpp>
 
@@ -78,7 +79,8 @@ int main(int argc, char** argv) {
   cli::wait_passively_if_busy(argc, argv);  // before OpenMP starts its threads
   CLI::App app{"grainlab: CFD-DEM virtual laboratory tests on granular soils", "grainlab"};
   app.set_version_flag("--version", std::string("grainlab ") + kVersion + " (git " + git_revision() +
-                                        ", plugin ABI " + std::to_string(kAbiVersion) + ")");
+                                        ", plugin ABI " + std::to_string(kAbiVersion) +
+                                        ", vectors " + simd_name(simd_level_supported()) + ")");
   app.require_subcommand(1);
 
   std::string file, out_dir = "out", resume, in_path, out_path;
