@@ -198,9 +198,9 @@ void DemEngine::Impl::forces() {
 
     // ---- contact: geometry, history, models, loads; and gather where it can ---------
     // Each thread takes one contiguous range of chunks [c_lo, c_hi), in order. A chunk
-    // whose pairs as j all come from chunks in [c_lo, c] is gathered right after its own
-    // contact work, its partners' records still in cache; the others after the barrier.
-    // Either way a particle's load is summed in the same order.
+    // whose partner pairs all lie in the rows of chunks [c_lo, c] (gather_from[c] >= c_lo)
+    // is gathered right after its own contact work, the records still in cache; the
+    // others after the barrier. Either way a particle's load is summed in the same order.
     ContactBatch slice_pp = s.pp, slice_pw = s.pw;  // per-thread views, reused
     const std::size_t nt = std::size_t(omp_get_num_threads()), tid = std::size_t(omp_get_thread_num());
     const std::size_t share = chunks / nt, extra = chunks % nt;
