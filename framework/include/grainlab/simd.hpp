@@ -5,8 +5,9 @@
 //
 // All levels give the same bits: the build turns off the contraction of a * b + c into
 // FMA (-ffp-contract=off), and what the loops use (+, -, *, /, sqrt, selects) is rounded
-// the same in every lane of every width. tests/contact/test_simd_levels.cpp checks it.
-#include <string>
+// the same in every lane of every width. Kernels.EveryVectorLevelGivesTheSameBits
+// (tests/contact/test_kernels.cpp) and Engine.ResultsDoNotDependOnTheVectorLevel
+// (tests/engine/test_engine.cpp) check it.
 
 namespace grainlab {
 
