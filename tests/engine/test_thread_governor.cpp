@@ -59,6 +59,9 @@ TEST(ThreadChoice, ThisProcessIsSeenRunning) {
 
 // A 2-thread run while other processes spin on all cores but one: the run must drop to one thread
 // within about a second (without it, its barriers wait for a descheduled thread) and say so.
+// The run must outlast the governor's two agreeing samples (half a second apart) on a fast
+// machine too: 8,000 steps took 0.9 s on a Zen 5 core and passed the first sample only, so
+// it runs 40,000 steps (about 4 s on one thread there).
 TEST(ThreadGovernor, ARunDropsAThreadWhenAnotherProcessTakesACore) {
   if (grainlab::detail::usable_cores() < 2) GTEST_SKIP() << "needs 2 cores";
   const fs::path dir = fs::temp_directory_path() / ("grainlab_governor_" + std::to_string(::getpid()));
@@ -70,7 +73,7 @@ TEST(ThreadGovernor, ARunDropsAThreadWhenAnotherProcessTakesACore) {
     "dem": {"dt": 2e-6},
     "components": [{"id": "gen", "plugin": "generator/random_loose", "params": {"count": 1500, "psd": "uniform_1mm"}},
                    {"id": "hertz", "plugin": "contact/hertz_mindlin"}],
-    "stages": [{"name": "s", "components": ["gen", "hertz"], "until": {"steps": 8000}}]})";
+    "stages": [{"name": "s", "components": ["gen", "hertz"], "until": {"steps": 40000}}]})";
   // busy loops on all cores but one, for the test's length: one core stays free
   std::vector<pid_t> busy;
   for (int k = 1; k < grainlab::detail::usable_cores(); ++k) {
