@@ -169,14 +169,18 @@ void DemEngine::check_health() const {
   };
   // Escape is tested on the wall candidates only: a particle within the margin of a wall
   // at the last rebuild is one (r + skin), and none moves skin/2 before the next.
-  int trouble = 0;
-#pragma omp parallel for schedule(static) reduction(| : trouble)
-  for (std::size_t a = 0; a < n; ++a) trouble |= non_finite(a);
+  // Both tests in the one scan, each particle on the thread that integrates it: a serial
+  // read of the wall candidates' positions here made the other thread's next drift wait
+  // for those cache lines (measured: its drift 2.2 x the first thread's).
   const auto& wc = m.pw_cand;
-  if (wc.start.size() == n + 1)
-    for (std::size_t k = 0; k < wc.size(); ++k) trouble |= outside(wc.i[k], wc.j[k]);
-  else
-    trouble = 1;  // no list for these particles: the full scan below decides
+  int trouble = wc.start.size() == n + 1 ? 0 : 1;  // no list for these particles: the full scan decides
+  const bool listed = !trouble;
+#pragma omp parallel for schedule(static) reduction(| : trouble)
+  for (std::size_t a = 0; a < n; ++a) {
+    trouble |= non_finite(a);
+    if (listed)
+      for (std::uint32_t k = wc.start[a]; k < wc.start[a + 1]; ++k) trouble |= outside(a, wc.j[k]);
+  }
   if (trouble) {
     for (std::size_t a = 0; a < n; ++a)
       if (non_finite(a))
