@@ -3,14 +3,25 @@
 //   neighbour_list.cpp  linked cells, spatial sort, Verlet candidates, history carry-over
 //   force_pass.cpp      per step: contact detection, models, force gather
 //   dem_engine.cpp      integration, health checks, checkpoints, the public API
+#include <atomic>
 #include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "contact_set.hpp"
+#include "work_split.hpp"
 #include "grainlab/dem_engine.hpp"
 
 namespace grainlab {
+
+namespace detail {
+// A thread's word that the part of its chunks the next thread needs is done (force pass):
+// the pass number, one cache line per thread.
+struct alignas(64) HandOver {
+  std::atomic<std::uint64_t> done{0};
+};
+}  // namespace detail
 
 struct DemEngine::Impl {
   SimState& s;
@@ -55,6 +66,13 @@ struct DemEngine::Impl {
   std::vector<std::uint32_t> src_pp, src_pw;      // per contact: 1 + its last-step place
   std::vector<double> loads;        // kLoad per contact, after a zero record at 0
   std::vector<double> chunk_worst;  // largest overlap fraction per chunk
+  // the hand-over between threads (force_pass.cpp, plan_hand_over)
+  detail::WorkSplit split;  // the threads' ranges of chunks
+  std::vector<std::size_t> need, tail_from;
+  bool handed_over = false;
+  std::uint64_t passes = 0;
+  std::size_t hand_over_slots = 0;
+  std::unique_ptr<detail::HandOver[]> hand_over;
 
   Impl(SimState& st, EngineOptions o) : s(st), opt(o) {}
 
@@ -67,6 +85,7 @@ struct DemEngine::Impl {
   // force_pass.cpp
   void forces();
   void bind_batches();
+  void plan_hand_over(std::size_t chunks, std::size_t nt);
 
   // dem_engine.cpp
   void half_kick();

@@ -15,8 +15,10 @@
 // particle's force is summed in the same order whatever the thread count: gravity,
 // external loads (particle fields), pairs in its row, pairs it is partner in, walls.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
+#include <thread>
 
 #include <omp.h>
 
@@ -101,7 +103,35 @@ void carry(detail::ContactSet& set, const std::uint32_t* __restrict src, std::ui
   }
 }
 
+// Spins, then yields: the producer is a thread of the same team, normally microseconds
+// away, but on a busy machine it may have lost its core.
+void wait_for(const std::atomic<std::uint64_t>& flag, std::uint64_t pass) {
+  for (int spin = 0; flag.load(std::memory_order_acquire) != pass; ++spin)
+    if (spin > 2000) std::this_thread::yield();
+}
+
 }  // namespace
+
+// need[t]: the lowest chunk whose rows thread t's chunks read; tail_from[t]: where the
+// part of thread t's range that thread t + 1 needs begins. The hand-over works while every
+// thread needs rows of the previous thread at most.
+void DemEngine::Impl::plan_hand_over(std::size_t chunks, std::size_t nt) {
+  split.prepare(chunks, nt);
+  need.assign(nt, 0);
+  tail_from.assign(nt, 0);
+  handed_over = true;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::size_t lo = split.start(t), hi = split.start(t + 1);
+    std::size_t low = lo;
+    for (std::size_t c = lo; c < hi; ++c) low = std::min<std::size_t>(low, gather_from[c]);
+    need[t] = low;
+    tail_from[t] = hi;
+    if (t > 0) {
+      if (low < split.start(t - 1)) handed_over = false;
+      tail_from[t - 1] = std::max(low, split.start(t - 1));
+    }
+  }
+}
 
 void DemEngine::Impl::bind_batches() {
   pp.view(s.pp, 0, pp.n);
@@ -167,6 +197,11 @@ void DemEngine::Impl::forces() {
     }
   };
 
+  const std::uint64_t pass = ++passes;
+  if (hand_over_slots < std::size_t(omp_get_max_threads())) {
+    hand_over_slots = std::size_t(omp_get_max_threads());
+    hand_over = std::make_unique<detail::HandOver[]>(hand_over_slots);
+  }
 #pragma omp parallel
   {
     pack_particles(P, xr.data(), pk.data(), kPart);
@@ -194,19 +229,25 @@ void DemEngine::Impl::forces() {
       pp.swap_history();  // last step's springs, by last step's order
       pw.swap_history();
       bind_batches();
+      plan_hand_over(chunks, std::size_t(omp_get_num_threads()));
     }
 
     // ---- contact: geometry, history, models, loads; and gather where it can ---------
-    // Each thread takes one contiguous range of chunks [c_lo, c_hi), in order. A chunk
-    // whose partner pairs all lie in the rows of chunks [c_lo, c] (gather_from[c] >= c_lo)
-    // is gathered right after its own contact work, the records still in cache; the
-    // others after the barrier. Either way a particle's load is summed in the same order.
+    // Each thread takes one contiguous range of chunks [c_lo, c_hi). Chunk c can be
+    // gathered once the rows of chunks [gather_from[c], c] are done; the rows a thread
+    // needs from before c_lo are the tail of the previous thread's range. So a thread
+    // whose tail the next one needs does that tail first and says so (hand_over), then
+    // the rest of its range in order; each chunk is gathered right after its contact work
+    // when its rows are done by then (the records still in cache), else at the end, after
+    // the previous thread's hand-over. Where the rows reach back further than one thread
+    // (a few chunks per thread), a barrier stands in. Whichever thread does it, a
+    // particle's load is summed in the same order.
     ContactBatch slice_pp = s.pp, slice_pw = s.pw;  // per-thread views, reused
-    const std::size_t nt = std::size_t(omp_get_num_threads()), tid = std::size_t(omp_get_thread_num());
-    const std::size_t share = chunks / nt, extra = chunks % nt;
-    const std::size_t c_lo = tid * share + std::min(tid, extra);
-    const std::size_t c_hi = c_lo + share + (tid < extra ? 1 : 0);
-    for (std::size_t c = c_lo; c < c_hi; ++c) {
+    const std::size_t tid = std::size_t(omp_get_thread_num());
+    const std::size_t c_lo = split.start(tid), c_hi = split.start(tid + 1);
+    const double t_start = omp_get_wtime();
+    const std::size_t tail = handed_over ? tail_from[tid] : c_hi;
+    auto contact_work = [&](std::size_t c) {
       const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
       const std::uint32_t q0 = count_pp[c], q1 = count_pp[c + 1];
       const std::uint32_t w0 = count_pw[c], w1 = count_pw[c + 1];
@@ -355,13 +396,33 @@ void DemEngine::Impl::forces() {
           o[3] = i_row ? tjx : tix; o[4] = i_row ? tjy : tiy; o[5] = i_row ? tjz : tiz;
         }
       }
+    };
+    for (std::size_t c = tail; c < c_hi; ++c) {
+      contact_work(c);
+      if (gather_from[c] >= tail) gather(c);
+    }
+    if (handed_over) hand_over[tid].done.store(pass, std::memory_order_release);
+    for (std::size_t c = c_lo; c < tail; ++c) {
+      contact_work(c);
       if (gather_from[c] >= c_lo) gather(c);
     }
+    // the rest: this thread's tail chunks that need its head, and the chunks that need
+    // the previous thread's tail
+    const double t_wait = omp_get_wtime();
+    if (handed_over) {
+      if (tid > 0 && need[tid] < c_lo) wait_for(hand_over[tid - 1].done, pass);
+    } else {
 #pragma omp barrier
-    for (std::size_t c = c_lo; c < c_hi; ++c)
+    }
+    const double t_go = omp_get_wtime();
+    for (std::size_t c = tail; c < c_hi; ++c)
+      if (gather_from[c] < tail) gather(c);
+    for (std::size_t c = c_lo; c < tail; ++c)
       if (gather_from[c] < c_lo) gather(c);
+    split.record(tid, (t_wait - t_start) + (omp_get_wtime() - t_go));  // busy, not waiting
   }
   if (error) std::rethrow_exception(error);
+  split.adapt();
 
   worst_overlap = 0;
   for (std::size_t c = 0; c < chunks; ++c) worst_overlap = std::max(worst_overlap, chunk_worst[c]);
