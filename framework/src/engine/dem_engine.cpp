@@ -10,6 +10,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include <omp.h>
+
 #include "engine_impl.hpp"
 #include "grainlab/errors.hpp"
 #include "grainlab/stepper.hpp"
@@ -36,13 +38,15 @@ std::vector<int> columns_by_name(const std::vector<std::string>& wanted,
 // ---------------------------------------------------------------- integration
 void DemEngine::Impl::half_kick() {
   Particles& P = s.particles;
-  const std::size_t n = P.size();
   const double h = 0.5 * s.dt;
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
-    const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
-    P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
-    P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
+#pragma omp parallel
+  {
+    const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t a = a0; a < a1; ++a) {
+      const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
+      P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
+      P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
+    }
   }
 }
 
@@ -56,14 +60,17 @@ void DemEngine::Impl::kick_and_drift() {
     need_build = true;
   }
   double worst = 0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
-  for (std::size_t a = 0; a < n; ++a) {
-    const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
-    P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
-    P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
-    P.x[a] += dt * P.vx[a]; P.y[a] += dt * P.vy[a]; P.z[a] += dt * P.vz[a];
-    const double ex = P.x[a] - x0[a], ey = P.y[a] - y0[a], ez = P.z[a] - z0[a];
-    worst = std::max(worst, ex * ex + ey * ey + ez * ez);
+#pragma omp parallel reduction(max : worst)
+  {
+    const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t a = a0; a < a1; ++a) {
+      const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
+      P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
+      P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
+      P.x[a] += dt * P.vx[a]; P.y[a] += dt * P.vy[a]; P.z[a] += dt * P.vz[a];
+      const double ex = P.x[a] - x0[a], ey = P.y[a] - y0[a], ez = P.z[a] - z0[a];
+      worst = std::max(worst, ex * ex + ey * ey + ez * ez);
+    }
   }
   max_disp = std::sqrt(worst);
   for (auto& w : s.walls.list) w.advance(dt);
@@ -175,11 +182,14 @@ void DemEngine::check_health() const {
   const auto& wc = m.pw_cand;
   int trouble = wc.start.size() == n + 1 ? 0 : 1;  // no list for these particles: the full scan decides
   const bool listed = !trouble;
-#pragma omp parallel for schedule(static) reduction(| : trouble)
-  for (std::size_t a = 0; a < n; ++a) {
-    trouble |= non_finite(a);
-    if (listed)
-      for (std::uint32_t k = wc.start[a]; k < wc.start[a + 1]; ++k) trouble |= outside(a, wc.j[k]);
+#pragma omp parallel reduction(| : trouble)
+  {
+    const auto [a0, a1] = m.particles_of(omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t a = a0; a < a1; ++a) {
+      trouble |= non_finite(a);
+      if (listed)
+        for (std::uint32_t k = wc.start[a]; k < wc.start[a + 1]; ++k) trouble |= outside(a, wc.j[k]);
+    }
   }
   if (trouble) {
     for (std::size_t a = 0; a < n; ++a)

@@ -7,6 +7,7 @@
 #include <exception>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "contact_set.hpp"
@@ -86,6 +87,11 @@ struct DemEngine::Impl {
   void forces();
   void bind_batches();
   void plan_hand_over(std::size_t chunks, std::size_t nt);
+  // The particles [first, last) thread t of a team of nt integrates, packs and checks:
+  // those of its chunks in the force pass, so a particle's arrays stay in one core's
+  // cache (a line the other core wrote last costs a transfer: the second thread packed
+  // at half the first one's speed while the two loops split the particles differently).
+  std::pair<std::size_t, std::size_t> particles_of(std::size_t t, std::size_t nt) const;
 
   // dem_engine.cpp
   void half_kick();

@@ -31,10 +31,9 @@ namespace {
 
 // Packs what the pair loops read of each particle: xr (x, y, z, r) for detection, and a
 // record of kPart doubles (x, y, z, r, v, m, w) so a partner costs 1-2 cache lines.
-void pack_particles(const Particles& P, double* __restrict xr, double* __restrict pk, int kPart) {
-  const std::size_t n = P.size();
-#pragma omp for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) {
+void pack_particles(const Particles& P, double* __restrict xr, double* __restrict pk, int kPart,
+                    std::size_t a0, std::size_t a1) {
+  for (std::size_t a = a0; a < a1; ++a) {
     double* q = pk + a * kPart;
     q[0] = P.x[a]; q[1] = P.y[a]; q[2] = P.z[a]; q[3] = P.radius[a];
     q[4] = P.vx[a]; q[5] = P.vy[a]; q[6] = P.vz[a]; q[7] = P.mass[a];
@@ -115,6 +114,20 @@ void wait_for(const std::atomic<std::uint64_t>& flag, std::uint64_t pass) {
 // need[t]: the lowest chunk whose rows thread t's chunks read; tail_from[t]: where the
 // part of thread t's range that thread t + 1 needs begins. The hand-over works while every
 // thread needs rows of the previous thread at most.
+std::pair<std::size_t, std::size_t> DemEngine::Impl::particles_of(std::size_t t, std::size_t nt) const {
+  const std::size_t n = s.particles.size(), chunks = (n + kChunk - 1) / kChunk;
+  std::size_t c0, c1;
+  if (split.threads() == nt && split.chunks() == chunks) {
+    c0 = split.start(t);
+    c1 = split.start(t + 1);
+  } else {  // before the first pass, or a new team or particle count: equal ranges
+    const std::size_t share = chunks / nt, extra = chunks % nt;
+    c0 = t * share + std::min(t, extra);
+    c1 = c0 + share + (t < extra ? 1 : 0);
+  }
+  return {std::min(n, c0 * kChunk), std::min(n, c1 * kChunk)};
+}
+
 void DemEngine::Impl::plan_hand_over(std::size_t chunks, std::size_t nt) {
   split.prepare(chunks, nt);
   need.assign(nt, 0);
@@ -204,7 +217,11 @@ void DemEngine::Impl::forces() {
   }
 #pragma omp parallel
   {
-    pack_particles(P, xr.data(), pk.data(), kPart);
+    {
+      const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
+      pack_particles(P, xr.data(), pk.data(), kPart, a0, a1);
+    }
+#pragma omp barrier
 
     // ---- detect --------------------------------------------------------------------
 #pragma omp for schedule(static)

@@ -22,6 +22,7 @@ class WorkSplit {
   }
   std::size_t start(std::size_t t) const { return edge_[t]; }  // t = nt: the end
   std::size_t threads() const { return share_.size(); }
+  std::size_t chunks() const { return chunks_; }
 
   void record(std::size_t t, double seconds) { busy_[t] = seconds; }
 
