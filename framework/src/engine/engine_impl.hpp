@@ -17,10 +17,12 @@
 namespace grainlab {
 
 namespace detail {
-// A thread's word that the part of its chunks the next thread needs is done (force pass):
-// the pass number, one cache line per thread.
-struct alignas(64) HandOver {
-  std::atomic<std::uint64_t> done{0};
+// A thread's words to its neighbours in the force pass (force_pass.cpp), each the number
+// of the pass it holds for, each on its own cache line.
+struct HandOver {
+  alignas(64) std::atomic<std::uint64_t> packed{0};   // its particles' records are written
+  alignas(64) std::atomic<std::uint64_t> counted{0};  // its chunks' contact starts are final
+  alignas(64) std::atomic<std::uint64_t> done{0};     // the tail the next thread needs is done
 };
 }  // namespace detail
 
@@ -42,6 +44,8 @@ struct DemEngine::Impl {
   // contact work of chunks [gather_from[c], c] itself can gather chunk c at once, while
   // its loads are still in cache (force_pass.cpp).
   std::vector<std::uint32_t> gather_from;
+  // per chunk: the highest chunk holding a partner of its rows (whose records its pairs read)
+  std::vector<std::uint32_t> reach;
   std::vector<double> x0, y0, z0;  // positions at the last build
   std::vector<double> wall_offset0;  // wall offsets at the last build
   std::vector<std::array<double, 3>> wall_n0, wall_point0;  // and their planes (checkpoints)

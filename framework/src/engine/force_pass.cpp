@@ -111,9 +111,6 @@ void wait_for(const std::atomic<std::uint64_t>& flag, std::uint64_t pass) {
 
 }  // namespace
 
-// need[t]: the lowest chunk whose rows thread t's chunks read; tail_from[t]: where the
-// part of thread t's range that thread t + 1 needs begins. The hand-over works while every
-// thread needs rows of the previous thread at most.
 std::pair<std::size_t, std::size_t> DemEngine::Impl::particles_of(std::size_t t, std::size_t nt) const {
   const std::size_t n = s.particles.size(), chunks = (n + kChunk - 1) / kChunk;
   std::size_t c0, c1;
@@ -128,6 +125,9 @@ std::pair<std::size_t, std::size_t> DemEngine::Impl::particles_of(std::size_t t,
   return {std::min(n, c0 * kChunk), std::min(n, c1 * kChunk)};
 }
 
+// need[t]: the lowest chunk whose rows thread t's chunks read; tail_from[t]: where the
+// part of thread t's range that thread t + 1 needs begins. The hand-over works while every
+// thread needs rows of the previous thread at most.
 void DemEngine::Impl::plan_hand_over(std::size_t chunks, std::size_t nt) {
   split.prepare(chunks, nt);
   need.assign(nt, 0);
@@ -210,44 +210,73 @@ void DemEngine::Impl::forces() {
     }
   };
 
+  // The plan of this pass: the threads' ranges and what each needs of the others.
+  const std::size_t nt = std::size_t(omp_get_max_threads());
+  plan_hand_over(chunks, nt);
+  pp.swap_history();  // last step's springs, by last step's order
+  pw.swap_history();
+  bind_batches();  // the batches' fixed fields; the spans over [0, n) after the pass
   const std::uint64_t pass = ++passes;
-  if (hand_over_slots < std::size_t(omp_get_max_threads())) {
-    hand_over_slots = std::size_t(omp_get_max_threads());
+  if (hand_over_slots < nt) {
+    hand_over_slots = nt;
     hand_over = std::make_unique<detail::HandOver[]>(hand_over_slots);
   }
-#pragma omp parallel
-  {
+  count_pp[0] = count_pw[0] = 0;
+  bool wrong_team = false;
+
+  // No barrier inside the pass where a thread waits only for its neighbours: packed (its
+  // particles' records are written: the previous thread's pairs read them), counted (its
+  // contacts are counted, so the next thread knows where its own start) and done (its
+  // tail's loads are in: the next thread's gather reads them).
+#pragma omp parallel num_threads(nt)
+  if (std::size_t(omp_get_num_threads()) != nt) {
+#pragma omp atomic write
+    wrong_team = true;
+  } else {
+    const std::size_t tid = std::size_t(omp_get_thread_num());
+    const std::size_t c_lo = split.start(tid), c_hi = split.start(tid + 1);
+    const double t_start = omp_get_wtime();
+    double waited = 0;
+    auto wait = [&](const std::atomic<std::uint64_t>& flag) {
+      if (flag.load(std::memory_order_acquire) == pass) return;
+      const double t0 = omp_get_wtime();
+      wait_for(flag, pass);
+      waited += omp_get_wtime() - t0;
+    };
     {
-      const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
+      const auto [a0, a1] = particles_of(tid, nt);
       pack_particles(P, xr.data(), pk.data(), kPart, a0, a1);
     }
-#pragma omp barrier
+    hand_over[tid].packed.store(pass, std::memory_order_release);
 
-    // ---- detect --------------------------------------------------------------------
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < chunks; ++c) {
+    // ---- detect: chunk c's touching pairs, counted in count[c + 1] ------------------
+    std::size_t packed_below = c_hi, next = tid + 1;  // chunks known packed; whom to ask next
+    for (std::size_t c = c_lo; c < c_hi; ++c) {
+      for (; next < nt && reach[c] >= packed_below; ++next) {  // partners in later threads' chunks
+        wait(hand_over[next].packed);
+        packed_below = split.start(next + 1);
+      }
       const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
       count_pp[c + 1] = detect_pairs(pst[a0], pst[a1], xr.data(), pp_cand.i.data(),
                                      pp_cand.j.data(), pp_cand.slot.data(), touch_pp.data());
       count_pw[c + 1] = detect_walls(wst[a0], wst[a1], xr.data(), pw_cand.i.data(),
                                      pw_cand.j.data(), W, pw_cand.slot.data(), touch_pw.data());
     }
-
-#pragma omp single
-    {
-      // chunk c's contacts start at count[c] in the compact set
-      count_pp[0] = count_pw[0] = 0;
-      for (std::size_t c = 0; c < chunks; ++c) {
-        count_pp[c + 1] += count_pp[c];
-        count_pw[c + 1] += count_pw[c];
-      }
-      pp.n = count_pp[chunks];
-      pw.n = count_pw[chunks];
-      pp.swap_history();  // last step's springs, by last step's order
-      pw.swap_history();
-      bind_batches();
-      plan_hand_over(chunks, std::size_t(omp_get_num_threads()));
+    // chunk c's contacts start at count[c] in the compact set: this thread's sums, after
+    // the previous thread's last (count[c_lo], final once it says counted)
+    for (std::size_t c = c_lo + 1; c < c_hi; ++c) {
+      count_pp[c + 1] += count_pp[c];
+      count_pw[c + 1] += count_pw[c];
     }
+    if (tid > 0) wait(hand_over[tid - 1].counted);
+    if (c_hi > c_lo) {
+      const std::uint32_t before_pp = count_pp[c_lo], before_pw = count_pw[c_lo];
+      for (std::size_t c = c_lo; c < c_hi; ++c) {
+        count_pp[c + 1] += before_pp;
+        count_pw[c + 1] += before_pw;
+      }
+    }
+    hand_over[tid].counted.store(pass, std::memory_order_release);
 
     // ---- contact: geometry, history, models, loads; and gather where it can ---------
     // Each thread takes one contiguous range of chunks [c_lo, c_hi). Chunk c can be
@@ -260,9 +289,6 @@ void DemEngine::Impl::forces() {
     // (a few chunks per thread), a barrier stands in. Whichever thread does it, a
     // particle's load is summed in the same order.
     ContactBatch slice_pp = s.pp, slice_pw = s.pw;  // per-thread views, reused
-    const std::size_t tid = std::size_t(omp_get_thread_num());
-    const std::size_t c_lo = split.start(tid), c_hi = split.start(tid + 1);
-    const double t_start = omp_get_wtime();
     const std::size_t tail = handed_over ? tail_from[tid] : c_hi;
     auto contact_work = [&](std::size_t c) {
       const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
@@ -425,20 +451,26 @@ void DemEngine::Impl::forces() {
     }
     // the rest: this thread's tail chunks that need its head, and the chunks that need
     // the previous thread's tail
-    const double t_wait = omp_get_wtime();
     if (handed_over) {
-      if (tid > 0 && need[tid] < c_lo) wait_for(hand_over[tid - 1].done, pass);
+      if (tid > 0 && need[tid] < c_lo) wait(hand_over[tid - 1].done);
     } else {
+      const double t0 = omp_get_wtime();
 #pragma omp barrier
+      waited += omp_get_wtime() - t0;
     }
-    const double t_go = omp_get_wtime();
     for (std::size_t c = tail; c < c_hi; ++c)
       if (gather_from[c] < tail) gather(c);
     for (std::size_t c = c_lo; c < tail; ++c)
       if (gather_from[c] < c_lo) gather(c);
-    split.record(tid, (t_wait - t_start) + (omp_get_wtime() - t_go));  // busy, not waiting
+    split.record(tid, omp_get_wtime() - t_start - waited);  // busy, not waiting
   }
+  if (wrong_team)
+    throw RunError("force pass: OpenMP gave a team other than the " + std::to_string(nt) +
+                   " threads asked for (a nested parallel region?)");
   if (error) std::rethrow_exception(error);
+  pp.n = count_pp[chunks];
+  pw.n = count_pw[chunks];
+  bind_batches();
   split.adapt();
 
   worst_overlap = 0;

@@ -46,6 +46,7 @@ void DemEngine::Impl::build() {
     pp.n = pw.n = 0;
     pj_start.assign(1, 0); pj_list.clear(); pj_owner.clear();
     gather_from.clear();
+    reach.clear();
     reserve_pair_storage();
     need_build = false;
     return;
@@ -267,12 +268,17 @@ void DemEngine::Impl::index_gather_sources() {
   const std::size_t n = s.particles.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   gather_from.resize(chunks);
+  reach.resize(chunks);
   for (std::size_t c = 0; c < chunks; ++c) {
     std::uint32_t lowest = static_cast<std::uint32_t>(c);  // its own rows
     const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
     for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e)
       lowest = std::min(lowest, static_cast<std::uint32_t>(pp_cand.row(pj_list[e]) / kChunk));
     gather_from[c] = lowest;
+    std::uint32_t highest = static_cast<std::uint32_t>(c);
+    for (std::uint32_t k = pp_cand.start[a0]; k < pp_cand.start[a1]; ++k)
+      highest = std::max(highest, static_cast<std::uint32_t>(pp_cand.partner(k) / kChunk));
+    reach[c] = highest;
   }
 }
 
