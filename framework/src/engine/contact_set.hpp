@@ -72,15 +72,16 @@ class ContactSet {
   std::size_t columns() const { return hist.size(); }
 
   // Holds at least `cap` pairs and exactly `columns` history columns; keeps the pairs
-  // [0, n) and the history columns both layouts share. Grows by at least an eighth: the
-  // candidate count creeps up a little at many rebuilds, and each relayout zero-fills the
-  // whole arena on one thread (measured: 4 % of a 2-thread bench run in memset and page
-  // faults while the other thread waited).
+  // [0, n) and the history columns both layouts share. Grows to an eighth more than asked:
+  // the candidate count creeps up a little at many rebuilds, and each relayout zero-fills
+  // the whole arena on one thread (measured: 4 % of a 2-thread bench run in memset and
+  // page faults while the other thread waited; with the eighth, the bench's 5,000 steps
+  // never relayout after the first build).
   void reserve(std::size_t cap, std::size_t columns) {
     if (cap <= cap_ && columns == hist.size() && arena_) return;
     std::vector<int> same(columns);
     for (std::size_t c = 0; c < columns; ++c) same[c] = c < hist.size() ? int(c) : -1;
-    relayout(cap > cap_ ? std::max(cap, cap_ + cap_ / 8) : cap_, same);
+    relayout(cap > cap_ ? std::max(cap + cap / 8, cap_ + cap_ / 8) : cap_, same);
   }
   // New history columns: column c takes old column from[c] (-1: zeros).
   void remap_history(const std::vector<int>& from) { relayout(cap_, from); }
