@@ -241,8 +241,9 @@ std::vector<std::pair<std::string, std::size_t>> DemEngine::memory_bytes() const
   const std::size_t work = cap(m.xr) + cap(m.pk) + cap(m.touch_pp) + cap(m.touch_pw) +
                            cap(m.count_pp) + cap(m.count_pw) + cap(m.src_pp) + cap(m.src_pw) +
                            cap(m.loads) + cap(m.chunk_worst);
-  const std::size_t rest = cap(m.pj_start) + cap(m.pj_list) + cap(m.pj_owner) +
-                           cap(m.gather_from) + cap(m.x0) + cap(m.y0) + cap(m.z0);
+  std::size_t rest = cap(m.pj_start) + cap(m.pj_list) + cap(m.pj_owner) + cap(m.gather_from) +
+                     cap(m.reach) + cap(m.x0) + cap(m.y0) + cap(m.z0);
+  for (const auto& b : m.found) rest += cap(b);
   return {{"particles", particles},
           {"candidates", candidates(m.pp_cand) + candidates(m.pw_cand)},
           {"contact_sets", m.pp.bytes() + m.pw.bytes()},

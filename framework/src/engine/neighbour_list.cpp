@@ -132,27 +132,39 @@ void DemEngine::Impl::build() {
       }
     }
   };
-  // One search pass: each thread appends the partners of its (contiguous, static) block
-  // of particles to its own buffer; then the rows are placed in particle order. Rows are
-  // sorted, so the list does not depend on the thread count.
+  // One search pass: each thread appends the partners of its contiguous block of
+  // particles to its own buffer; then the rows are placed in particle order. Rows are
+  // sorted, so the list does not depend on the thread count. The blocks hold equal
+  // numbers of the last list's candidates (equal blocks of particles left the second
+  // thread waiting: the lower part of a settled packing is denser).
   auto& C = pp_cand;
+  const std::size_t nt = std::size_t(omp_get_max_threads());
+  std::vector<std::size_t> block(nt + 1, n);
+  block[0] = 0;
+  for (std::size_t t = 1; t < nt; ++t) {
+    const bool old = C.start.size() == n + 1 && C.start[n] > 0;
+    block[t] = old ? std::size_t(std::lower_bound(C.start.begin(), C.start.end(),
+                                                  std::uint32_t(C.start[n] * t / nt)) - C.start.begin())
+                   : n * t / nt;
+    block[t] = std::clamp(block[t], block[t - 1], n);
+  }
   C.start.assign(n + 1, 0);
   const std::size_t nmat = s.materials.size() ? s.materials.size() : 1;
-  std::vector<std::vector<std::uint32_t>> found(omp_get_max_threads());
+  found.resize(nt);  // kept between builds: no page faults for fresh buffers
   std::size_t npairs = 0;
-#pragma omp parallel
+#pragma omp parallel num_threads(nt)
   {
-    auto& buf = found[omp_get_thread_num()];
+    const std::size_t tid = std::size_t(omp_get_thread_num()), team = std::size_t(omp_get_num_threads());
+    auto& buf = found[tid];
     buf.clear();
-    std::size_t first = n, last = 0;
-#pragma omp for schedule(static)
-    for (std::size_t a = 0; a < n; ++a) {
-      first = std::min(first, a);
-      last = a + 1;
+    // a smaller team than asked (never seen): its last thread takes the rest
+    const std::size_t first = block[tid], last = tid + 1 == team ? n : block[tid + 1];
+    for (std::size_t a = first; a < last; ++a) {
       const std::size_t before = buf.size();
       for_neighbours(a, [&](std::uint32_t b) { buf.push_back(b); });
       C.start[a + 1] = static_cast<std::uint32_t>(buf.size() - before);
     }
+#pragma omp barrier
 #pragma omp single
     {
       for (std::size_t a = 0; a < n; ++a) C.start[a + 1] += C.start[a];
