@@ -10,6 +10,7 @@
 #include "engine_fixture.hpp"
 #include "grainlab/errors.hpp"
 #include "grainlab/simd.hpp"
+#include "grainlab/stepper.hpp"
 
 using namespace grainlab;
 using namespace grainlab::test;
@@ -92,6 +93,34 @@ TEST(Engine, ResultsDoNotDependOnTheVectorLevel) {
   EXPECT_EQ(a.engine->stats().contacts, b.engine->stats().contacts);
   const auto xa = a.by_id(), xb = b.by_id();
   for (std::size_t k = 0; k < xa.size(); ++k) ASSERT_EQ(xa[k], xb[k]) << "entry " << k << ", " << simd_name(best);
+}
+
+TEST(Engine, TheKickInTheForcePassGivesTheSameBits) {
+  // With no post_force action the Stepper kicks each chunk inside the force pass
+  // (compute_forces_and_kick); an empty post_force action makes it take the separate
+  // passes. Same arithmetic, same order: the trajectories agree bit for bit, on one thread
+  // and on two.
+  const int before = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Scene a(EngineOptions{}), b(EngineOptions{});
+    Stepper fused(*a.engine, a.s), separate(*b.engine, b.s);
+    int calls = 0;
+    separate.add(Phase::post_force, [&](SimState&) { ++calls; });
+    for (int k = 0; k < 400; ++k) {
+      fused.step();
+      separate.step();
+    }
+    EXPECT_EQ(calls, 400);
+    ASSERT_GT(a.engine->stats().contacts, 15u);
+    const auto xa = a.by_id(), xb = b.by_id();
+    for (std::size_t k = 0; k < xa.size(); ++k) ASSERT_EQ(xa[k], xb[k]) << "entry " << k << ", " << threads << " threads";
+    // and the kick did happen: the particles moved
+    double moved = 0;
+    for (std::size_t a0 = 0; a0 < a.s.particles.size(); ++a0) moved = std::max(moved, std::abs(a.s.particles.vz[a0]));
+    EXPECT_GT(moved, 0.0);
+  }
+  omp_set_num_threads(before);
 }
 
 TEST(Engine, HistorySurvivesRebuildAndReorder) {

@@ -45,6 +45,10 @@ class DemEngine {
   void update_neighbours();        // rebuild when a particle or wall moved > skin/2
   void compute_forces();           // zero, gravity, contacts (batched), gather to particles/walls
   void final_integrate();          // v += dt/2 a
+  // compute_forces then final_integrate in one pass over the particles, each chunk's
+  // particles kicked once their loads are summed: for a step with nothing between the
+  // two (no post_force action). The same bits as the two calls.
+  void compute_forces_and_kick();
   // Forces at the current state without advancing history (batch dt = 0), as LAMMPS'
   // setup does: at a run's or stage's start, so the first half-kick has its forces.
   void setup_forces();

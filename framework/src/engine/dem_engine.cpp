@@ -130,6 +130,12 @@ void DemEngine::compute_forces() {
 
 void DemEngine::final_integrate() { impl_->half_kick(); }
 
+void DemEngine::compute_forces_and_kick() {
+  Impl& m = *impl_;
+  if (m.need_build || m.pp_cand.start.size() != m.s.particles.size() + 1) m.build();
+  m.forces(true);
+}
+
 void DemEngine::setup_forces() {
   Impl& m = *impl_;
   // Sort at every stage start, so a resumed run and an uninterrupted one order their

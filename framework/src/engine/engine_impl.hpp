@@ -89,7 +89,7 @@ struct DemEngine::Impl {
   void index_gather_sources();
 
   // force_pass.cpp
-  void forces();
+  void forces(bool kick = false);  // kick: and the final half kick (compute_forces_and_kick)
   void bind_batches();
   void plan_hand_over(std::size_t chunks, std::size_t nt);
   // The particles [first, last) thread t of a team of nt integrates, packs and checks:

@@ -158,13 +158,14 @@ void DemEngine::Impl::bind_batches() {
   s.pw.wall = true;
 }
 
-void DemEngine::Impl::forces() {
+void DemEngine::Impl::forces(bool kick) {
   Particles& P = s.particles;
   const std::size_t n = P.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   reserve_pair_storage();  // no-op unless particles or models changed since the build
   const auto& W = s.walls.list;
   const double gx = s.gravity[0], gy = s.gravity[1], gz = s.gravity[2];
+  const double h = 0.5 * s.dt;
   // External loads a component set (a fluid's drag at its coupling step): added in every
   // pass, so they act on every step until the component sets them again.
   auto column = [&](const char* name, int k) -> const double* {
@@ -208,6 +209,12 @@ void DemEngine::Impl::forces() {
       TY[a] += -ra * (nz * ftx - nx * ftz) + pw.my[q];
       TZ[a] += -ra * (nx * fty - ny * ftx) + pw.mz[q];
     }
+    if (kick)  // the chunk's loads are complete: the final half kick, as half_kick() does it
+      for (std::size_t a = a0; a < a1; ++a) {
+        const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
+        P.vx[a] += im * FX[a]; P.vy[a] += im * FY[a]; P.vz[a] += im * FZ[a];
+        P.wx[a] += ii * TX[a]; P.wy[a] += ii * TY[a]; P.wz[a] += ii * TZ[a];
+      }
   };
 
   // The plan of this pass: the threads' ranges and what each needs of the others.

@@ -10,9 +10,13 @@ void Stepper::step() {
   engine_.update_neighbours();
   run(Phase::post_integrate);
   run(Phase::pre_force);
-  engine_.compute_forces();
-  run(Phase::post_force);
-  engine_.final_integrate();
+  if (actions_[std::size_t(Phase::post_force)].empty()) {
+    engine_.compute_forces_and_kick();  // one pass fewer over the particles
+  } else {
+    engine_.compute_forces();
+    run(Phase::post_force);
+    engine_.final_integrate();
+  }
   run(Phase::final_integrate);
   engine_.check_health();
   run(Phase::end_of_step);
