@@ -258,17 +258,22 @@ std::vector<std::pair<std::string, std::size_t>> DemEngine::memory_bytes() const
 }
 
 double DemEngine::kinetic_energy() const {
-  // Fixed blocks summed in order: the same value for any thread count.
-  const Particles& P = impl_->s.particles;
-  const std::size_t n = P.size(), block = 1024, nb = (n + block - 1) / block;
+  // Fixed blocks (the force pass's chunks) summed in order: the same value for any thread
+  // count. Each thread sums the chunks of its own particles, which it has just integrated.
+  const Impl& m = *impl_;
+  const Particles& P = m.s.particles;
+  const std::size_t n = P.size(), block = Impl::kChunk, nb = (n + block - 1) / block;
   std::vector<double> part(nb, 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < nb; ++b) {
-    double e = 0;
-    for (std::size_t a = b * block; a < std::min(n, (b + 1) * block); ++a)
-      e += 0.5 * P.mass[a] * (P.vx[a] * P.vx[a] + P.vy[a] * P.vy[a] + P.vz[a] * P.vz[a]) +
-           0.5 * P.inertia[a] * (P.wx[a] * P.wx[a] + P.wy[a] * P.wy[a] + P.wz[a] * P.wz[a]);
-    part[b] = e;
+#pragma omp parallel
+  {
+    const auto [a0, a1] = m.particles_of(omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t b = a0 / block; b * block < a1; ++b) {
+      double e = 0;
+      for (std::size_t a = b * block; a < std::min(n, (b + 1) * block); ++a)
+        e += 0.5 * P.mass[a] * (P.vx[a] * P.vx[a] + P.vy[a] * P.vy[a] + P.vz[a] * P.vz[a]) +
+             0.5 * P.inertia[a] * (P.wx[a] * P.wx[a] + P.wy[a] * P.wy[a] + P.wz[a] * P.wz[a]);
+      part[b] = e;
+    }
   }
   return std::accumulate(part.begin(), part.end(), 0.0);
 }
