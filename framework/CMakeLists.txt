@@ -16,16 +16,20 @@ target_compile_options(grainlab_core PRIVATE -Wall -Wextra -Wpedantic)
 
 # Search paths the registry knows without being told: the build tree's plugin folder, used
 # only by a core library that lies inside the build tree (search_paths.cpp).
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short HEAD
-  OUTPUT_VARIABLE GRAINLAB_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GRAINLAB_GIT_REV)
-  set(GRAINLAB_GIT_REV unknown)
-endif()
 target_compile_definitions(grainlab_core PRIVATE
   GRAINLAB_BUILD_TREE="${CMAKE_BINARY_DIR}"
   GRAINLAB_BUILD_PLUGIN_DIR="${GRAINLAB_PLUGIN_BUILD_DIR}"
-  GRAINLAB_GIT_REV="${GRAINLAB_GIT_REV}"
   GRAINLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The git revision a run records (/meta, --version), read at every build, not only at
+# configure time: a pull or a commit followed by a rebuild records the new one.
+set(GRAINLAB_GIT_REV_FILE ${CMAKE_CURRENT_BINARY_DIR}/generated/git_revision.inc)
+add_custom_target(grainlab_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${GRAINLAB_GIT_REV_FILE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/GitRevision.cmake
+  BYPRODUCTS ${GRAINLAB_GIT_REV_FILE}
+  COMMENT "git revision")
+add_dependencies(grainlab_core grainlab_git_revision)
+target_include_directories(grainlab_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_target_properties(grainlab_core PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 install(TARGETS grainlab_core EXPORT grainlabTargets

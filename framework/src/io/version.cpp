@@ -1,6 +1,10 @@
 #include "grainlab/version.hpp"
 
 namespace grainlab {
-// Set by framework/CMakeLists.txt from `git rev-parse --short HEAD` at configure time.
-const char* git_revision() { return GRAINLAB_GIT_REV; }
+// The revision of the source tree at the last build (framework/cmake/GitRevision.cmake).
+const char* git_revision() {
+  return
+#include "git_revision.inc"
+      ;
+}
 }  // namespace grainlab
