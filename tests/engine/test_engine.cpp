@@ -255,4 +255,13 @@ TEST(Engine, ParticleLeavingTheDomainIsNamedWithItsWall) {
     EXPECT_NE(msg.find("left the domain through wall 'z_hi'"), std::string::npos) << msg;
     EXPECT_NE(msg.find("particle id 2"), std::string::npos) << msg;
   }
+  // A step with no components scans inside the force pass (Stepper): the same verdict.
+  try {
+    e.step();
+    FAIL() << "no error raised by the step's own scan";
+  } catch (const RunError& err) {
+    const std::string msg = err.what();
+    EXPECT_NE(msg.find("left the domain through wall 'z_hi'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("particle id 2"), std::string::npos) << msg;
+  }
 }

@@ -47,14 +47,17 @@ class DemEngine {
   void final_integrate();          // v += dt/2 a
   // compute_forces then final_integrate in one pass over the particles, each chunk's
   // particles kicked once their loads are summed: for a step with nothing between the
-  // two (no post_force action). The same bits as the two calls.
-  void compute_forces_and_kick();
+  // two (no post_force action). The same bits as the two calls. scan_health: and the
+  // health scan's tests on each particle once kicked, for check_health(true).
+  void compute_forces_and_kick(bool scan_health = false);
   // Forces at the current state without advancing history (batch dt = 0), as LAMMPS'
   // setup does: at a run's or stage's start, so the first half-kick has its forces.
   void setup_forces();
   // Stops the run (RunError with particle, step and value) on NaN, a particle leaving the
   // domain or an overlap above the allowed fraction.
-  void check_health() const;
+  // scanned: the last compute_forces_and_kick(true) ran the scan, and nothing has changed
+  // the particles since (no action at final_integrate).
+  void check_health(bool scanned = false) const;
   void force_rebuild();            // next update_neighbours rebuilds (e.g. after generation)
 
   // Bytes the engine's long-lived arrays hold (their capacity), by structure, in a fixed

@@ -130,10 +130,10 @@ void DemEngine::compute_forces() {
 
 void DemEngine::final_integrate() { impl_->half_kick(); }
 
-void DemEngine::compute_forces_and_kick() {
+void DemEngine::compute_forces_and_kick(bool scan_health) {
   Impl& m = *impl_;
   if (m.need_build || m.pp_cand.start.size() != m.s.particles.size() + 1) m.build();
-  m.forces(true);
+  m.forces(true, scan_health);
 }
 
 void DemEngine::setup_forces() {
@@ -156,7 +156,7 @@ void DemEngine::setup_forces() {
 
 void DemEngine::step() { Stepper(*this, impl_->s).step(); }
 
-void DemEngine::check_health() const {
+void DemEngine::check_health(bool scanned) const {
   const Impl& m = *impl_;
   const Particles& P = m.s.particles;
   auto where = [&](std::size_t a) {
@@ -169,7 +169,7 @@ void DemEngine::check_health() const {
   // margin); only then a serial scan finds the lowest offending particle, so the message
   // is the same whatever the thread count.
   const std::size_t n = P.size();
-  const double margin = m.opt.escape_margin > 0 ? m.opt.escape_margin : 4 * m.rmax;
+  const double margin = m.escape_margin();
   const auto& W = m.s.walls.list;
   const std::size_t nw = W.size();
   auto non_finite = [&](std::size_t a) {
@@ -185,16 +185,15 @@ void DemEngine::check_health() const {
   // Both tests in the one scan, each particle on the thread that integrates it: a serial
   // read of the wall candidates' positions here made the other thread's next drift wait
   // for those cache lines (measured: its drift 2.2 x the first thread's).
-  const auto& wc = m.pw_cand;
-  int trouble = wc.start.size() == n + 1 ? 0 : 1;  // no list for these particles: the full scan decides
-  const bool listed = !trouble;
+  // With `scanned`, the fused force pass has run these tests as it kicked.
+  int trouble = m.pw_cand.start.size() == n + 1 ? 0 : 1;  // no list for these particles: the full scan decides
+  if (scanned && !trouble) {
+    trouble = m.scanned_trouble;
+  } else if (!trouble) {
 #pragma omp parallel reduction(| : trouble)
-  {
-    const auto [a0, a1] = m.particles_of(omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t a = a0; a < a1; ++a) {
-      trouble |= non_finite(a);
-      if (listed)
-        for (std::uint32_t k = wc.start[a]; k < wc.start[a + 1]; ++k) trouble |= outside(a, wc.j[k]);
+    {
+      const auto [a0, a1] = m.particles_of(omp_get_thread_num(), omp_get_num_threads());
+      trouble |= m.unhealthy(a0, a1);
     }
   }
   if (trouble) {

@@ -4,6 +4,7 @@
 //   force_pass.cpp      per step: contact detection, models, force gather
 //   dem_engine.cpp      integration, health checks, checkpoints, the public API
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <memory>
 #include <string>
@@ -89,7 +90,16 @@ struct DemEngine::Impl {
   void index_gather_sources();
 
   // force_pass.cpp
-  void forces(bool kick = false);  // kick: and the final half kick (compute_forces_and_kick)
+  // kick: and the final half kick (compute_forces_and_kick); scan: and the health scan's
+  // tests on each kicked particle, their verdict in scanned_trouble
+  void forces(bool kick = false, bool scan = false);
+  int scanned_trouble = 0;
+  // The health scan's tests on particles [a0, a1) (check_health; the fused force pass runs
+  // them on each chunk once kicked): a non-finite state, or beyond one of its candidate
+  // walls by more than the margin. Two flat loops (a test per particle inside the kick
+  // loop was 3 % slower). Needs the wall candidates of the current particles.
+  int unhealthy(std::size_t a0, std::size_t a1) const;
+  double escape_margin() const { return opt.escape_margin > 0 ? opt.escape_margin : 4 * rmax; }
   void bind_batches();
   void plan_hand_over(std::size_t chunks, std::size_t nt);
   // The particles [first, last) thread t of a team of nt integrates, packs and checks:
@@ -104,5 +114,20 @@ struct DemEngine::Impl {
   void kick_and_drift();
   std::size_t declare_models(std::vector<ContactModel*> m);
 };
+
+inline int DemEngine::Impl::unhealthy(std::size_t a0, std::size_t a1) const {
+  const Particles& P = s.particles;
+  int bad = 0;
+  for (std::size_t a = a0; a < a1; ++a)
+    bad |= int(!std::isfinite(P.x[a] + P.y[a] + P.z[a] + P.vx[a] + P.vy[a] + P.vz[a] + P.fx[a] +
+                              P.fy[a] + P.fz[a] + P.wx[a] + P.wy[a] + P.wz[a]));
+  const double margin = escape_margin();
+  for (std::uint32_t k = pw_cand.start[a0]; k < pw_cand.start[a1]; ++k) {
+    const std::uint32_t a = pw_cand.i[k];
+    const Wall& w = s.walls.list[pw_cand.j[k]];
+    bad |= int(w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset < -margin);
+  }
+  return bad;
+}
 
 }  // namespace grainlab

@@ -158,7 +158,7 @@ void DemEngine::Impl::bind_batches() {
   s.pw.wall = true;
 }
 
-void DemEngine::Impl::forces(bool kick) {
+void DemEngine::Impl::forces(bool kick, bool scan) {
   Particles& P = s.particles;
   const std::size_t n = P.size();
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
@@ -184,7 +184,7 @@ void DemEngine::Impl::forces(bool kick) {
 
   // pairs a particle is partner in (their records, in candidate order; record 0 for those
   // not touching), then walls: the rest of chunk c's particles' loads
-  auto gather = [&](std::size_t c) {
+  auto gather = [&](std::size_t c, int& trouble) {
     const double* __restrict L = loads.data();
     const std::uint32_t* __restrict slot = pp_cand.slot.data();
     const std::uint32_t* __restrict PJ = pj_list.data();
@@ -215,6 +215,7 @@ void DemEngine::Impl::forces(bool kick) {
         P.vx[a] += im * FX[a]; P.vy[a] += im * FY[a]; P.vz[a] += im * FZ[a];
         P.wx[a] += ii * TX[a]; P.wy[a] += ii * TY[a]; P.wz[a] += ii * TZ[a];
       }
+    if (kick && scan) trouble |= unhealthy(a0, a1);  // the chunk's state for this step is final
   };
 
   // The plan of this pass: the threads' ranges and what each needs of the others.
@@ -229,6 +230,7 @@ void DemEngine::Impl::forces(bool kick) {
     hand_over = std::make_unique<detail::HandOver[]>(hand_over_slots);
   }
   count_pp[0] = count_pw[0] = 0;
+  scanned_trouble = 0;
   bool wrong_team = false;
 
   // No barrier inside the pass where a thread waits only for its neighbours: packed (its
@@ -297,6 +299,7 @@ void DemEngine::Impl::forces(bool kick) {
     // particle's load is summed in the same order.
     ContactBatch slice_pp = s.pp, slice_pw = s.pw;  // per-thread views, reused
     const std::size_t tail = handed_over ? tail_from[tid] : c_hi;
+    int trouble = 0;  // the health scan's verdict on this thread's particles
     auto contact_work = [&](std::size_t c) {
       const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
       const std::uint32_t q0 = count_pp[c], q1 = count_pp[c + 1];
@@ -449,12 +452,12 @@ void DemEngine::Impl::forces(bool kick) {
     };
     for (std::size_t c = tail; c < c_hi; ++c) {
       contact_work(c);
-      if (gather_from[c] >= tail) gather(c);
+      if (gather_from[c] >= tail) gather(c, trouble);
     }
     if (handed_over) hand_over[tid].done.store(pass, std::memory_order_release);
     for (std::size_t c = c_lo; c < tail; ++c) {
       contact_work(c);
-      if (gather_from[c] >= c_lo) gather(c);
+      if (gather_from[c] >= c_lo) gather(c, trouble);
     }
     // the rest: this thread's tail chunks that need its head, and the chunks that need
     // the previous thread's tail
@@ -466,9 +469,13 @@ void DemEngine::Impl::forces(bool kick) {
       waited += omp_get_wtime() - t0;
     }
     for (std::size_t c = tail; c < c_hi; ++c)
-      if (gather_from[c] < tail) gather(c);
+      if (gather_from[c] < tail) gather(c, trouble);
     for (std::size_t c = c_lo; c < tail; ++c)
-      if (gather_from[c] < c_lo) gather(c);
+      if (gather_from[c] < c_lo) gather(c, trouble);
+    if (trouble) {
+#pragma omp atomic
+      scanned_trouble |= trouble;
+    }
     split.record(tid, omp_get_wtime() - t_start - waited);  // busy, not waiting
   }
   if (wrong_team)

@@ -10,15 +10,19 @@ void Stepper::step() {
   engine_.update_neighbours();
   run(Phase::post_integrate);
   run(Phase::pre_force);
+  // Nothing between the force pass and the health check: the kick and the scan's tests
+  // happen in the pass, chunk by chunk (two passes over the particles fewer).
+  bool scanned = false;
   if (actions_[std::size_t(Phase::post_force)].empty()) {
-    engine_.compute_forces_and_kick();  // one pass fewer over the particles
+    scanned = actions_[std::size_t(Phase::final_integrate)].empty();
+    engine_.compute_forces_and_kick(scanned);
   } else {
     engine_.compute_forces();
     run(Phase::post_force);
     engine_.final_integrate();
   }
   run(Phase::final_integrate);
-  engine_.check_health();
+  engine_.check_health(scanned);
   run(Phase::end_of_step);
 }
 
