@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 
 #include "engine_fixture.hpp"
@@ -247,21 +248,17 @@ TEST(Engine, ParticleLeavingTheDomainIsNamedWithItsWall) {
   auto m = make_models(s, false);
   auto engine = started_engine(s, m);
   DemEngine& e = *engine;
-  try {
-    e.check_health();
-    FAIL() << "no error raised";
-  } catch (const RunError& err) {
-    const std::string msg = err.what();
-    EXPECT_NE(msg.find("left the domain through wall 'z_hi'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("particle id 2"), std::string::npos) << msg;
-  }
-  // A step with no components scans inside the force pass (Stepper): the same verdict.
-  try {
-    e.step();
-    FAIL() << "no error raised by the step's own scan";
-  } catch (const RunError& err) {
-    const std::string msg = err.what();
-    EXPECT_NE(msg.find("left the domain through wall 'z_hi'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("particle id 2"), std::string::npos) << msg;
-  }
+  auto expect_named = [](const std::function<void()>& act, const char* what) {
+    try {
+      act();
+      ADD_FAILURE() << "no error raised by " << what;
+    } catch (const RunError& err) {
+      const std::string msg = err.what();
+      EXPECT_NE(msg.find("left the domain through wall 'z_hi'"), std::string::npos) << what << ": " << msg;
+      EXPECT_NE(msg.find("particle id 2"), std::string::npos) << what << ": " << msg;
+    }
+  };
+  expect_named([&] { e.check_health(); }, "check_health");
+  // a step with no components runs the tests inside the force pass (Stepper): the same verdict
+  expect_named([&] { e.step(); }, "the step's own scan");
 }
