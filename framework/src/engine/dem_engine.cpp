@@ -42,11 +42,7 @@ void DemEngine::Impl::half_kick() {
 #pragma omp parallel
   {
     const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t a = a0; a < a1; ++a) {
-      const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
-      P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
-      P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
-    }
+    for (std::size_t a = a0; a < a1; ++a) detail::half_kick_one(P, a, h);
   }
 }
 
@@ -64,9 +60,7 @@ void DemEngine::Impl::kick_and_drift() {
   {
     const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
     for (std::size_t a = a0; a < a1; ++a) {
-      const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
-      P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
-      P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
+      detail::half_kick_one(P, a, h);
       P.x[a] += dt * P.vx[a]; P.y[a] += dt * P.vy[a]; P.z[a] += dt * P.vz[a];
       const double ex = P.x[a] - x0[a], ey = P.y[a] - y0[a], ez = P.z[a] - z0[a];
       worst = std::max(worst, ex * ex + ey * ey + ez * ez);
@@ -124,7 +118,7 @@ void DemEngine::update_neighbours() {
 
 void DemEngine::compute_forces() {
   Impl& m = *impl_;
-  if (m.need_build || m.pp_cand.start.size() != m.s.particles.size() + 1) m.build();
+  m.ensure_list();
   m.forces();
 }
 
@@ -132,7 +126,7 @@ void DemEngine::final_integrate() { impl_->half_kick(); }
 
 void DemEngine::compute_forces_and_kick(bool scan_health) {
   Impl& m = *impl_;
-  if (m.need_build || m.pp_cand.start.size() != m.s.particles.size() + 1) m.build();
+  m.ensure_list();
   m.forces(true, scan_health);
 }
 
@@ -172,10 +166,6 @@ void DemEngine::check_health(bool scanned) const {
   const double margin = m.escape_margin();
   const auto& W = m.s.walls.list;
   const std::size_t nw = W.size();
-  auto non_finite = [&](std::size_t a) {
-    return !std::isfinite(P.x[a] + P.y[a] + P.z[a] + P.vx[a] + P.vy[a] + P.vz[a] + P.fx[a] +
-                          P.fy[a] + P.fz[a] + P.wx[a] + P.wy[a] + P.wz[a]);
-  };
   auto outside = [&](std::size_t a, std::size_t k) {
     const auto& w = W[k];
     return w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset < -margin;
@@ -198,7 +188,7 @@ void DemEngine::check_health(bool scanned) const {
   }
   if (trouble) {
     for (std::size_t a = 0; a < n; ++a)
-      if (non_finite(a))
+      if (detail::non_finite(P, a))
         throw RunError("numerical blow-up: non-finite state for " + where(a) +
                        "; the time step is probably above critical");
     // escape (checked before overlaps: an escaped particle also overlaps its wall hugely)

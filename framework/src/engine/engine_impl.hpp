@@ -89,6 +89,11 @@ struct DemEngine::Impl {
   void reserve_pair_storage();
   void index_gather_sources();
 
+  // the list for the current particles, built if they changed (before a force pass)
+  void ensure_list() {
+    if (need_build || pp_cand.start.size() != s.particles.size() + 1) build();
+  }
+
   // force_pass.cpp
   // kick: and the final half kick (compute_forces_and_kick); scan: and the health scan's
   // tests on each kicked particle, their verdict in scanned_trouble
@@ -115,12 +120,26 @@ struct DemEngine::Impl {
   std::size_t declare_models(std::vector<ContactModel*> m);
 };
 
+namespace detail {
+// v += dt/2 a for particle a: the one expression of the half kick (half_kick, the first
+// half of kick_and_drift, the fused force pass), so all give the same bits.
+inline void half_kick_one(Particles& P, std::size_t a, double h) {
+  const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
+  P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
+  P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
+}
+
+// A non-finite position, velocity, force or spin of particle a (the health scan).
+inline bool non_finite(const Particles& P, std::size_t a) {
+  return !std::isfinite(P.x[a] + P.y[a] + P.z[a] + P.vx[a] + P.vy[a] + P.vz[a] + P.fx[a] +
+                        P.fy[a] + P.fz[a] + P.wx[a] + P.wy[a] + P.wz[a]);
+}
+}  // namespace detail
+
 inline int DemEngine::Impl::unhealthy(std::size_t a0, std::size_t a1) const {
   const Particles& P = s.particles;
   int bad = 0;
-  for (std::size_t a = a0; a < a1; ++a)
-    bad |= int(!std::isfinite(P.x[a] + P.y[a] + P.z[a] + P.vx[a] + P.vy[a] + P.vz[a] + P.fx[a] +
-                              P.fy[a] + P.fz[a] + P.wx[a] + P.wy[a] + P.wz[a]));
+  for (std::size_t a = a0; a < a1; ++a) bad |= int(detail::non_finite(P, a));
   const double margin = escape_margin();
   for (std::uint32_t k = pw_cand.start[a0]; k < pw_cand.start[a1]; ++k) {
     const std::uint32_t a = pw_cand.i[k];

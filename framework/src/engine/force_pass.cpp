@@ -1,16 +1,20 @@
 // The force pass of one step, in fixed chunks of particles (see engine_impl.hpp):
+//   pack     each thread writes its particles' records (what the pair loops read)
 //   detect   every Verlet candidate is tested (squared distance against (r_i + r_j)^2);
-//            the touching ones are listed, per chunk
-//   (serial) a prefix sum gives each chunk its first place in the step's compact contact set
+//            the touching ones are listed, per chunk; sums over the threads' ranges, in
+//            thread order, give each chunk its first place in the step's compact contact set
 //   contact  per chunk: the touching pairs' geometry and carried history are written into
 //            the contact set, the contact models run on the chunk's slice (one call per
 //            model per chunk), and each pair's load on its row's particle (the lower
 //            index, which the chunk owns) is added, the load on its partner packed into a
 //            record
 //   gather   per chunk: its particles add the records of the pairs they are partner in,
-//            then their wall contacts. A pair's row is never after its partner's, so a
+//            then their wall contacts (and, in compute_forces_and_kick, the final half
+//            kick and the health tests). A pair's row is never after its partner's, so a
 //            thread gathers a chunk right after its contact work once the rows it needs
-//            are its own, and the rest after a barrier.
+//            are done, and the rest once the previous thread has handed its tail over.
+// No barrier inside the pass: threads wait only for their neighbours (detail::HandOver),
+// on ranges sized to equal busy times (work_split.hpp).
 // Loops run flat over pairs (no short per-particle loops: their exits mispredict). Each
 // particle's force is summed in the same order whatever the thread count: gravity,
 // external loads (particle fields), pairs in its row, pairs it is partner in, walls.
@@ -210,11 +214,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
       TZ[a] += -ra * (nx * fty - ny * ftx) + pw.mz[q];
     }
     if (kick)  // the chunk's loads are complete: the final half kick, as half_kick() does it
-      for (std::size_t a = a0; a < a1; ++a) {
-        const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
-        P.vx[a] += im * FX[a]; P.vy[a] += im * FY[a]; P.vz[a] += im * FZ[a];
-        P.wx[a] += ii * TX[a]; P.wy[a] += ii * TY[a]; P.wz[a] += ii * TZ[a];
-      }
+      for (std::size_t a = a0; a < a1; ++a) detail::half_kick_one(P, a, h);
     if (kick && scan) trouble |= unhealthy(a0, a1);  // the chunk's state for this step is final
   };
 
