@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <functional>
 #include <memory>
+#include <random>
 
 #include "engine_fixture.hpp"
 #include "grainlab/errors.hpp"
@@ -75,6 +76,55 @@ TEST(Engine, ResultsDoNotDependOnThreadCount) {
   ASSERT_GT(a.engine->stats().contacts, 15u);
   const auto xa = a.by_id(), xb = b.by_id();
   for (std::size_t k = 0; k < xa.size(); ++k) ASSERT_EQ(xa[k], xb[k]) << "entry " << k;
+}
+
+TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
+  // From 16,384 particles on, the force pass works in chunks of 512 (engine_impl.hpp,
+  // chunk_for), where most pairs hand their partner the load inside the chunk and the
+  // rest go through records and the gather. A compressed jittered lattice of 17,576
+  // grains, 150 steps with rebuilds: 1 and 2 threads must agree bit for bit.
+  auto scene = [](int threads) {
+    omp_set_num_threads(threads);
+    auto sc = std::make_unique<SimState>();
+    SimState& s = *sc;
+    add_sand(s, 1e8, 0.5);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    const int m = 26;
+    const double h = 2e-3;
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j)
+        for (int k = 0; k < m; ++k) {
+          const double r = 1e-3 * (0.97 + 0.06 * u(rng));  // neighbours overlap up to 3 %
+          s.particles.add(1 + (i * m + j) * m + k, (i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h, r,
+                          2670.0, 0, 0.5 * (2 * u(rng) - 1), 0.5 * (2 * u(rng) - 1),
+                          0.5 * (2 * u(rng) - 1), 0, 0, 0);
+        }
+    cube_walls(s, m * h);
+    s.dt = 2e-6;
+    return sc;
+  };
+  std::vector<double> end[2];
+  for (int t : {1, 2}) {
+    auto sc = scene(t);
+    SimState& s = *sc;
+    auto models = make_models(s, true);
+    auto engine = started_engine(s, models);
+    for (int k = 0; k < 150; ++k) {
+      engine->step();
+      engine->check_health();
+    }
+    EXPECT_EQ(engine->stats().chunk, 512u);
+    EXPECT_GT(engine->stats().contacts, 10000u);
+    EXPECT_GT(engine->stats().rebuilds, 1);
+    const auto& P = s.particles;
+    end[t - 1].resize(P.size() * 6);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+      double* e = &end[t - 1][std::size_t(P.id[a] - 1) * 6];
+      e[0] = P.x[a]; e[1] = P.y[a]; e[2] = P.z[a]; e[3] = P.wx[a]; e[4] = P.wy[a]; e[5] = P.wz[a];
+    }
+  }
+  for (std::size_t k = 0; k < end[0].size(); ++k) ASSERT_EQ(end[0][k], end[1][k]) << "entry " << k;
 }
 
 TEST(Engine, ResultsDoNotDependOnTheVectorLevel) {

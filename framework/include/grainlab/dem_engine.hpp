@@ -26,6 +26,7 @@ struct EngineStats {
   std::size_t pairs = 0;        // candidate pairs in the Verlet list
   std::size_t contacts = 0;     // touching particle-particle pairs, last step
   std::size_t wall_contacts = 0;
+  std::size_t chunk = 0;        // particles per chunk of the force pass (from the count)
 };
 
 class DemEngine {

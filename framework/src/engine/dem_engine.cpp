@@ -251,7 +251,7 @@ double DemEngine::kinetic_energy() const {
   // count. Each thread sums the chunks of its own particles, which it has just integrated.
   const Impl& m = *impl_;
   const Particles& P = m.s.particles;
-  const std::size_t n = P.size(), block = Impl::kChunk, nb = (n + block - 1) / block;
+  const std::size_t n = P.size(), block = m.chunk, nb = (n + block - 1) / block;
   std::vector<double> part(nb, 0.0);
 #pragma omp parallel
   {

@@ -59,11 +59,21 @@ struct DemEngine::Impl {
   double worst_overlap = 0;
 
   // ---- per-step work arrays of the force pass (see force_pass.cpp) ----
-  // The pass works on fixed chunks of kChunk particles: everything a chunk computes is
+  // The pass works on fixed chunks of `chunk` particles: everything a chunk computes is
   // serial inside it and chunks do not share outputs, so the result is the same for any
-  // thread count; a chunk's contacts (~100) stay in L1 between the detection, the models
-  // and the packing of loads.
-  static constexpr std::size_t kChunk = 64;
+  // thread count. The size follows the particle count alone (chunk_for), never the
+  // threads: 64 for small scenes, so that two threads still share them out, up to 512 for
+  // large ones, where a chunk holds more of its pairs' partners (their loads need no
+  // record and no gather) and there are fewer chunks to hand over (measured on the bench
+  // scene, 18k particles: 512 gave 1.11 x the loop throughput of 64 on one thread,
+  // 1.08-1.10 x on two; 1024 was slower on two threads).
+  static constexpr std::size_t kMinChunk = 64, kMaxChunk = 512;
+  static std::size_t chunk_for(std::size_t n) {
+    std::size_t c = kMinChunk;
+    while (c < kMaxChunk && n / (2 * c) >= 32) c *= 2;  // at least 32 chunks
+    return c;
+  }
+  std::size_t chunk = kMinChunk;  // set at each build, from the particle count
   static constexpr int kPart = 12;  // per-particle record for the pair loop
   static constexpr int kLoad = 6;   // per-pair record of the load on j
   std::vector<double> xr;           // x, y, z, r per particle (the detection test)

@@ -116,7 +116,7 @@ void wait_for(const std::atomic<std::uint64_t>& flag, std::uint64_t pass) {
 }  // namespace
 
 std::pair<std::size_t, std::size_t> DemEngine::Impl::particles_of(std::size_t t, std::size_t nt) const {
-  const std::size_t n = s.particles.size(), chunks = (n + kChunk - 1) / kChunk;
+  const std::size_t n = s.particles.size(), chunks = (n + chunk - 1) / chunk;
   std::size_t c0, c1;
   if (split.threads() == nt && split.chunks() == chunks) {
     c0 = split.start(t);
@@ -126,7 +126,7 @@ std::pair<std::size_t, std::size_t> DemEngine::Impl::particles_of(std::size_t t,
     c0 = t * share + std::min(t, extra);
     c1 = c0 + share + (t < extra ? 1 : 0);
   }
-  return {std::min(n, c0 * kChunk), std::min(n, c1 * kChunk)};
+  return {std::min(n, c0 * chunk), std::min(n, c1 * chunk)};
 }
 
 // need[t]: the lowest chunk whose rows thread t's chunks read; tail_from[t]: where the
@@ -165,7 +165,7 @@ void DemEngine::Impl::bind_batches() {
 void DemEngine::Impl::forces(bool kick, bool scan) {
   Particles& P = s.particles;
   const std::size_t n = P.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
   reserve_pair_storage();  // no-op unless particles or models changed since the build
   const auto& W = s.walls.list;
   const double gx = s.gravity[0], gy = s.gravity[1], gz = s.gravity[2];
@@ -196,7 +196,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     double *__restrict FX = P.fx.data(), *__restrict FY = P.fy.data(),
            *__restrict FZ = P.fz.data(), *__restrict TX = P.tx.data(),
            *__restrict TY = P.ty.data(), *__restrict TZ = P.tz.data();
-    const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+    const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
     for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
       const std::uint32_t a = PO[e];
       const double* o = L + std::size_t(slot[PJ[e]]) * kLoad;  // 0: zero record
@@ -265,7 +265,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
         wait(hand_over[next].packed);
         packed_below = split.start(next + 1);
       }
-      const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+      const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
       count_pp[c + 1] = detect_pairs(pst[a0], pst[a1], xr.data(), pp_cand.i.data(),
                                      pp_cand.j.data(), pp_cand.slot.data(), touch_pp.data());
       count_pw[c + 1] = detect_walls(wst[a0], wst[a1], xr.data(), pw_cand.i.data(),
@@ -301,7 +301,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     const std::size_t tail = handed_over ? tail_from[tid] : c_hi;
     int trouble = 0;  // the health scan's verdict on this thread's particles
     auto contact_work = [&](std::size_t c) {
-      const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+      const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
       const std::uint32_t q0 = count_pp[c], q1 = count_pp[c + 1];
       const std::uint32_t w0 = count_pw[c], w1 = count_pw[c + 1];
       double worst = 0;
@@ -426,6 +426,11 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
           for (std::size_t a = a0; a < a1; ++a) { TX[a] += MX[a]; TY[a] += MY[a]; TZ[a] += MZ[a]; }
         const double* __restrict R = pk.data();
         double* __restrict L = loads.data();
+        // the loads on partners in this chunk, summed here in pair order (row a1 - a0:
+        // the partners in later chunks, whose loads go through the records instead)
+        const std::size_t rows = a1 - a0;
+        double within[(kMaxChunk + 1) * 6];
+        std::fill(within, within + (rows + 1) * 6, 0.0);
         for (std::uint32_t q = q0; q < q1; ++q) {
           const double nx = pp.nx[q], ny = pp.ny[q], nz = pp.nz[q], fn = pp.fn[q];
           const double ftx = pp.ftx[q], fty = pp.fty[q], ftz = pp.ftz[q];
@@ -444,9 +449,18 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
           const std::uint32_t r = i_row ? a : b;
           FX[r] += i_row ? fx : -fx; FY[r] += i_row ? fy : -fy; FZ[r] += i_row ? fz : -fz;
           TX[r] += i_row ? tix : tjx; TY[r] += i_row ? tiy : tjy; TZ[r] += i_row ? tiz : tjz;
-          double* o = L + std::size_t(q + 1) * kLoad;
-          o[0] = i_row ? -fx : fx; o[1] = i_row ? -fy : fy; o[2] = i_row ? -fz : fz;
-          o[3] = i_row ? tjx : tix; o[4] = i_row ? tjy : tiy; o[5] = i_row ? tjz : tiz;
+          const double px = i_row ? -fx : fx, py = i_row ? -fy : fy, pz = i_row ? -fz : fz;
+          const double qx = i_row ? tjx : tix, qy = i_row ? tjy : tiy, qz = i_row ? tjz : tiz;
+          double* o = L + std::size_t(q + 1) * kLoad;  // branch-free: written always
+          o[0] = px; o[1] = py; o[2] = pz; o[3] = qx; o[4] = qy; o[5] = qz;
+          const std::size_t p = std::size_t(i_row ? b : a) - a0;
+          double* w = within + 6 * std::min(p, rows);
+          w[0] += px; w[1] += py; w[2] += pz; w[3] += qx; w[4] += qy; w[5] += qz;
+        }
+        for (std::size_t a = a0; a < a1; ++a) {
+          const double* w = within + 6 * (a - a0);
+          FX[a] += w[0]; FY[a] += w[1]; FZ[a] += w[2];
+          TX[a] += w[3]; TY[a] += w[4]; TZ[a] += w[5];
         }
       }
     };

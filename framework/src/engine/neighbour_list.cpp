@@ -40,6 +40,8 @@ void DemEngine::Impl::build() {
   }
   if (opt.skin <= 0) opt.skin = n ? 0.2 * rmin : 1e-4;  // 0.1 x smallest diameter
   s.skin = opt.skin;
+  chunk = chunk_for(n);  // the force pass's chunks for this list (engine_impl.hpp)
+  stats.chunk = chunk;
 
   if (n == 0) {
     pp_cand = {}; pw_cand = {};
@@ -190,20 +192,22 @@ void DemEngine::Impl::build() {
     }
   }
   C.slot.assign(npairs, 0);
-  // CSR of pairs by their partner, the particle that is not the row's (pair indices
-  // ascending: fixed gather order).
+  // CSR of the pairs whose partner (the particle that is not the row's) lies in another
+  // chunk than the row, by partner (pair indices ascending: fixed gather order). A pair
+  // within one chunk hands its partner the load in the chunk's own loop (force_pass.cpp).
+  auto crosses = [&](std::size_t k) { return C.row(k) / chunk != C.partner(k) / chunk; };
   pj_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < npairs; ++k) ++pj_start[C.partner(k) + 1];
+  for (std::size_t k = 0; k < npairs; ++k) pj_start[C.partner(k) + 1] += crosses(k);
   for (std::size_t a = 0; a < n; ++a) pj_start[a + 1] += pj_start[a];
-  pj_list.resize(npairs);
-  pj_owner.resize(npairs);
+  pj_list.resize(pj_start[n]);
+  pj_owner.resize(pj_start[n]);
   for (std::size_t a = 0; a < n; ++a)
     std::fill(pj_owner.begin() + pj_start[a], pj_owner.begin() + pj_start[a + 1], std::uint32_t(a));
   {
     std::vector<std::uint32_t> fill(pj_start.begin(), pj_start.end() - 1);
     for (std::size_t a = 0; a < n; ++a)
       for (std::uint32_t k = C.start[a]; k < C.start[a + 1]; ++k)
-        pj_list[fill[C.partner(k)]++] = k;
+        if (crosses(k)) pj_list[fill[C.partner(k)]++] = k;
   }
   index_gather_sources();
 
@@ -278,18 +282,18 @@ void DemEngine::Impl::carry_history(const std::vector<std::uint32_t>* order) {
 
 void DemEngine::Impl::index_gather_sources() {
   const std::size_t n = s.particles.size();
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
   gather_from.resize(chunks);
   reach.resize(chunks);
   for (std::size_t c = 0; c < chunks; ++c) {
     std::uint32_t lowest = static_cast<std::uint32_t>(c);  // its own rows
-    const std::size_t a0 = c * kChunk, a1 = std::min(n, a0 + kChunk);
+    const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
     for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e)
-      lowest = std::min(lowest, static_cast<std::uint32_t>(pp_cand.row(pj_list[e]) / kChunk));
+      lowest = std::min(lowest, static_cast<std::uint32_t>(pp_cand.row(pj_list[e]) / chunk));
     gather_from[c] = lowest;
     std::uint32_t highest = static_cast<std::uint32_t>(c);
     for (std::uint32_t k = pp_cand.start[a0]; k < pp_cand.start[a1]; ++k)
-      highest = std::max(highest, static_cast<std::uint32_t>(pp_cand.partner(k) / kChunk));
+      highest = std::max(highest, static_cast<std::uint32_t>(pp_cand.partner(k) / chunk));
     reach[c] = highest;
   }
 }
@@ -303,7 +307,7 @@ void DemEngine::Impl::reserve_pair_storage() {
   src_pp.resize(pp.capacity());
   src_pw.resize(pw.capacity());
   loads.resize((pp.capacity() + 1) * kLoad, 0.0);  // record 0 stays zero: "no contact"
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
   count_pp.resize(chunks + 1);
   count_pw.resize(chunks + 1);
   chunk_worst.resize(chunks);
