@@ -38,8 +38,9 @@ struct DemEngine::Impl {
 
   detail::Candidates pp_cand, pw_cand;  // Verlet list: particle pairs, particle-wall pairs
   detail::ContactSet pp, pw;            // touching pairs of the last force pass
-  // pairs in which a particle is the partner (not the row), as a CSR of candidate indices
-  // (ascending: fixed order); pj_owner[e] is that particle
+  // pairs in which a particle is the partner (not the row) and whose row is in another
+  // chunk, as a CSR of candidate indices (ascending: fixed order); pj_owner[e] is that
+  // particle
   std::vector<std::uint32_t> pj_start, pj_list, pj_owner;
   // per chunk: the lowest chunk holding a pair whose j is in it. A thread that did the
   // contact work of chunks [gather_from[c], c] itself can gather chunk c at once, while

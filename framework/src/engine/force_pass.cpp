@@ -6,18 +6,20 @@
 //   contact  per chunk: the touching pairs' geometry and carried history are written into
 //            the contact set, the contact models run on the chunk's slice (one call per
 //            model per chunk), and each pair's load on its row's particle (the lower
-//            index, which the chunk owns) is added, the load on its partner packed into a
-//            record
-//   gather   per chunk: its particles add the records of the pairs they are partner in,
-//            then their wall contacts (and, in compute_forces_and_kick, the final half
+//            index, which the chunk owns) is added; the load on its partner is summed in
+//            the chunk when the partner is one of its particles, else packed into a record
+//   gather   per chunk: its particles add the records of the pairs they are partner in
+//            whose row is in an earlier chunk, then their wall contacts (and, in compute_forces_and_kick, the final half
 //            kick and the health tests). A pair's row is never after its partner's, so a
 //            thread gathers a chunk right after its contact work once the rows it needs
 //            are done, and the rest once the previous thread has handed its tail over.
 // No barrier inside the pass: threads wait only for their neighbours (detail::HandOver),
 // on ranges sized to equal busy times (work_split.hpp).
 // Loops run flat over pairs (no short per-particle loops: their exits mispredict). Each
-// particle's force is summed in the same order whatever the thread count: gravity,
-// external loads (particle fields), pairs in its row, pairs it is partner in, walls.
+// particle's force is summed in the same order whatever the thread count (the chunks
+// follow the particle count alone): gravity, external loads (particle fields), pairs in
+// its row, the sum of the pairs it is partner in within its chunk, those it is partner in
+// from earlier chunks, walls.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -186,8 +188,8 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
   std::exception_ptr error;
   std::size_t error_chunk = chunks;
 
-  // pairs a particle is partner in (their records, in candidate order; record 0 for those
-  // not touching), then walls: the rest of chunk c's particles' loads
+  // pairs a particle is partner in from earlier chunks (their records, in candidate
+  // order; record 0 for those not touching), then walls: the rest of chunk c's loads
   auto gather = [&](std::size_t c, int& trouble) {
     const double* __restrict L = loads.data();
     const std::uint32_t* __restrict slot = pp_cand.slot.data();
