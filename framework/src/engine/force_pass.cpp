@@ -9,10 +9,11 @@
 //            index, which the chunk owns) is added; the load on its partner is summed in
 //            the chunk when the partner is one of its particles, else packed into a record
 //   gather   per chunk: its particles add the records of the pairs they are partner in
-//            whose row is in an earlier chunk, then their wall contacts (and, in compute_forces_and_kick, the final half
-//            kick and the health tests). A pair's row is never after its partner's, so a
-//            thread gathers a chunk right after its contact work once the rows it needs
-//            are done, and the rest once the previous thread has handed its tail over.
+//            whose row is in an earlier chunk, then their wall contacts (and, in
+//            compute_forces_and_kick, the final half kick and the health tests). A
+//            pair's row is never after its partner's, so a thread gathers a chunk right
+//            after its contact work once the rows it needs are done, and the rest once
+//            the previous thread has handed its tail over.
 // No barrier inside the pass: threads wait only for their neighbours (detail::HandOver),
 // on ranges sized to equal busy times (work_split.hpp).
 // Loops run flat over pairs (no short per-particle loops: their exits mispredict). Each
