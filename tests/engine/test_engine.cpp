@@ -20,6 +20,17 @@ using namespace grainlab::test;
 namespace {
 
 // A compressed random cloud in a closed cube: many sliding contacts with live springs.
+// positions and spins by global id (independent of the particles' order in memory)
+std::vector<double> state_by_id(const Particles& P) {
+  std::vector<double> out(P.size() * 6);
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    const auto k = static_cast<std::size_t>(P.id[a] - 1) * 6;
+    out[k] = P.x[a]; out[k + 1] = P.y[a]; out[k + 2] = P.z[a];
+    out[k + 3] = P.wx[a]; out[k + 4] = P.wy[a]; out[k + 5] = P.wz[a];
+  }
+  return out;
+}
+
 struct Scene {
   SimState s;
   Models models;
@@ -40,17 +51,7 @@ struct Scene {
       engine->check_health();
     }
   }
-  // state by global id (independent of the particles' order in memory)
-  std::vector<double> by_id() const {
-    const auto& P = s.particles;
-    std::vector<double> out(P.size() * 6);
-    for (std::size_t a = 0; a < P.size(); ++a) {
-      const auto k = static_cast<std::size_t>(P.id[a] - 1) * 6;
-      out[k] = P.x[a]; out[k + 1] = P.y[a]; out[k + 2] = P.z[a];
-      out[k + 3] = P.wx[a]; out[k + 4] = P.wy[a]; out[k + 5] = P.wz[a];
-    }
-    return out;
-  }
+  std::vector<double> by_id() const { return state_by_id(s.particles); }
 };
 
 // An engine on `s` with the models attached and the starting forces computed.
@@ -117,12 +118,7 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
     EXPECT_EQ(engine->stats().chunk, 512u);
     EXPECT_GT(engine->stats().contacts, 10000u);
     EXPECT_GT(engine->stats().rebuilds, 1);
-    const auto& P = s.particles;
-    end[t - 1].resize(P.size() * 6);
-    for (std::size_t a = 0; a < P.size(); ++a) {
-      double* e = &end[t - 1][std::size_t(P.id[a] - 1) * 6];
-      e[0] = P.x[a]; e[1] = P.y[a]; e[2] = P.z[a]; e[3] = P.wx[a]; e[4] = P.wy[a]; e[5] = P.wz[a];
-    }
+    end[t - 1] = state_by_id(s.particles);
   }
   for (std::size_t k = 0; k < end[0].size(); ++k) ASSERT_EQ(end[0][k], end[1][k]) << "entry " << k;
 }
