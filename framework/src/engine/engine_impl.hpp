@@ -49,6 +49,8 @@ struct DemEngine::Impl {
   // per chunk: the highest chunk holding a partner of its rows (whose records its pairs read)
   std::vector<std::uint32_t> reach;
   std::vector<std::vector<std::uint32_t>> found;  // the build's per-thread search buffers
+  std::vector<double> cell_xr;  // the build's (x, y, z, r) in cell order
+  std::vector<std::uint32_t> cell_top;  // the build's highest particle index per cell
   std::vector<double> x0, y0, z0;  // positions at the last build
   std::vector<double> wall_offset0;  // wall offsets at the last build
   std::vector<std::array<double, 3>> wall_n0, wall_point0;  // and their planes (checkpoints)

@@ -108,31 +108,52 @@ void DemEngine::Impl::build() {
     for (std::size_t a = 0; a < n; ++a) clist[fill[pc[a]]++] = static_cast<std::uint32_t>(a);
   }
 
-  // Candidate pairs: two passes (count, fill) so the order is independent of threads.
+  // The particles' centres and radii in cell order: the three cells of a neighbour row
+  // (x - 1, x, x + 1) are one contiguous run of clist, so a particle's search reads nine
+  // runs of packed records instead of 27 scattered cells.
+  cell_xr.resize(4 * n);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t a = clist[q];
+    double* r = cell_xr.data() + 4 * q;
+    r[0] = P.x[a]; r[1] = P.y[a]; r[2] = P.z[a]; r[3] = P.radius[a];
+  }
+  // the highest particle index in each cell: a run whose cells hold none above a is skipped
+  // (after a spatial sort, the runs below and behind a's cell)
+  cell_top.assign(ncell, 0);
+  for (long c = 0; c < ncell; ++c)
+    if (cstart[c + 1] > cstart[c]) cell_top[c] = clist[cstart[c + 1] - 1];  // ascending in a cell
   const double skin = opt.skin;
-  auto for_neighbours = [&](std::size_t a, auto&& fn) {
+  // Partners b > a of particle a within r_a + r_b + skin, written from out[w] on (room
+  // for every particle of the runs is made first); returns the new w. Branch-free: each
+  // particle of a run is written and kept only if it is a partner (the old test per
+  // particle, b <= a then the distance, mispredicted about half the time).
+  const long nx = dims[0], ny = dims[1], nz = dims[2];
+  auto search = [&](std::size_t a, std::vector<std::uint32_t>& out, std::size_t w) {
     const long c = pc[a];
-    const long cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
-    for (long dz = -1; dz <= 1; ++dz) {
-      const long z = cz + dz;
-      if (z < 0 || z >= dims[2]) continue;
-      for (long dy = -1; dy <= 1; ++dy) {
-        const long y = cy + dy;
-        if (y < 0 || y >= dims[1]) continue;
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long x = cx + dx;
-          if (x < 0 || x >= dims[0]) continue;
-          const long cc = (z * dims[1] + y) * dims[0] + x;
-          for (std::uint32_t q = cstart[cc]; q < cstart[cc + 1]; ++q) {
-            const std::uint32_t b = clist[q];
-            if (b <= a) continue;  // half list: the pair's row is its lower index
-            const double ex = P.x[a] - P.x[b], ey = P.y[a] - P.y[b], ez = P.z[a] - P.z[b];
-            const double cut = P.radius[a] + P.radius[b] + skin;
-            if (ex * ex + ey * ey + ez * ez < cut * cut) fn(b);
-          }
+    const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+    const long x_lo = std::max(cx - 1, 0L), x_hi = std::min(cx + 1, nx - 1);
+    const double xa = P.x[a], ya = P.y[a], za = P.z[a], ra = P.radius[a] + skin;
+    const std::uint32_t self = static_cast<std::uint32_t>(a);
+    for (long z = std::max(cz - 1, 0L); z <= std::min(cz + 1, nz - 1); ++z)
+      for (long y = std::max(cy - 1, 0L); y <= std::min(cy + 1, ny - 1); ++y) {
+        const long row = (z * ny + y) * nx;
+        std::uint32_t top = 0;
+        for (long x = x_lo; x <= x_hi; ++x) top = std::max(top, cell_top[row + x]);
+        if (top <= self) continue;  // no partner above a here
+        const std::uint32_t q0 = cstart[row + x_lo], q1 = cstart[row + x_hi + 1];
+        if (w + (q1 - q0) > out.size()) out.resize(2 * (w + (q1 - q0)));
+        const double* __restrict R = cell_xr.data();
+        const std::uint32_t* __restrict L = clist.data();
+        std::uint32_t* __restrict o = out.data();
+        for (std::uint32_t q = q0; q < q1; ++q) {
+          const double* B = R + 4 * std::size_t(q);
+          const double ex = xa - B[0], ey = ya - B[1], ez = za - B[2], cut = ra + B[3];
+          const std::uint32_t b = L[q];
+          o[w] = b;
+          w += (ex * ex + ey * ey + ez * ez < cut * cut) & (b > self);
         }
       }
-    }
+    return w;
   };
   // One search pass: each thread appends the partners of its contiguous block of
   // particles to its own buffer; then the rows are placed in particle order. Rows are
@@ -157,14 +178,14 @@ void DemEngine::Impl::build() {
 #pragma omp parallel num_threads(nt)
   {
     const std::size_t tid = std::size_t(omp_get_thread_num()), team = std::size_t(omp_get_num_threads());
-    auto& buf = found[tid];
-    buf.clear();
+    auto& buf = found[tid];  // storage only: its first w entries are this build's
+    std::size_t w = 0;
     // a smaller team than asked (never seen): its last thread takes the rest
     const std::size_t first = block[tid], last = tid + 1 == team ? n : block[tid + 1];
     for (std::size_t a = first; a < last; ++a) {
-      const std::size_t before = buf.size();
-      for_neighbours(a, [&](std::uint32_t b) { buf.push_back(b); });
-      C.start[a + 1] = static_cast<std::uint32_t>(buf.size() - before);
+      const std::size_t before = w;
+      w = search(a, buf, w);
+      C.start[a + 1] = static_cast<std::uint32_t>(w - before);
     }
 #pragma omp barrier
 #pragma omp single
@@ -176,7 +197,7 @@ void DemEngine::Impl::build() {
       C.pair_type.resize(npairs);
     }
     if (first < last) {
-      std::copy(buf.begin(), buf.end(), C.j.begin() + C.start[first]);
+      std::copy(buf.begin(), buf.begin() + std::ptrdiff_t(w), C.j.begin() + C.start[first]);
       for (std::size_t a = first; a < last; ++a) {
         // within one particle, partners by index: locality and a fixed order; the roles
         // i and j by global id, so a re-sort never swaps them (history keeps its sign)
