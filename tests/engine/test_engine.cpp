@@ -124,9 +124,11 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
 }
 
 TEST(Engine, ResultsDoNotDependOnTheVectorLevel) {
-  // The contact kernels run at the CPU's widest vector level (grainlab/simd.hpp), each
-  // lane doing the scalar operations, no FMA: a whole run at the baseline level (SSE2)
-  // and one at the widest must agree bit for bit, walls and rolling included.
+  // The contact kernels and the neighbour search's inner loop run at the CPU's widest
+  // vector level (grainlab/simd.hpp), each lane doing the scalar operations, no FMA: a
+  // whole run at the baseline level (SSE2) and one at the widest must agree bit for bit,
+  // walls, rolling and rebuilds included (a search that listed other partners, or the
+  // same in another order, would change the sums).
   const SimdLevel best = simd_level_supported();
   if (best == SimdLevel::baseline) GTEST_SKIP() << "this CPU has no AVX2: one level only";
   omp_set_num_threads(1);
@@ -137,7 +139,9 @@ TEST(Engine, ResultsDoNotDependOnTheVectorLevel) {
   Scene b(EngineOptions{});  // the widest level
   b.run(400);
   ASSERT_GT(a.engine->stats().contacts, 15u);
+  ASSERT_GT(a.engine->stats().rebuilds, 1);
   EXPECT_EQ(a.engine->stats().contacts, b.engine->stats().contacts);
+  EXPECT_EQ(a.engine->stats().pairs, b.engine->stats().pairs);
   const auto xa = a.by_id(), xb = b.by_id();
   for (std::size_t k = 0; k < xa.size(); ++k) ASSERT_EQ(xa[k], xb[k]) << "entry " << k << ", " << simd_name(best);
 }

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "cell_search.hpp"
 #include "contact_set.hpp"
 #include "work_split.hpp"
 #include "grainlab/dem_engine.hpp"
@@ -49,7 +50,8 @@ struct DemEngine::Impl {
   // per chunk: the highest chunk holding a partner of its rows (whose records its pairs read)
   std::vector<std::uint32_t> reach;
   std::vector<std::vector<std::uint32_t>> found;  // the build's per-thread search buffers
-  std::vector<double> cell_xr;  // the build's (x, y, z, r) in cell order
+  std::vector<double> cell_cols;  // the build's x, y, z, r columns in cell order
+  detail::RunSearch run_search;   // the search's inner loop at this CPU's vector level
   std::vector<std::uint32_t> cell_top;  // the build's highest particle index per cell
   std::vector<double> x0, y0, z0;  // positions at the last build
   std::vector<double> wall_offset0;  // wall offsets at the last build
@@ -70,13 +72,15 @@ struct DemEngine::Impl {
   // record and no gather) and there are fewer chunks to hand over (measured on the bench
   // scene, 18k particles: 512 gave 1.11 x the loop throughput of 64 on one thread,
   // 1.08-1.10 x on two; 1024 was slower on two threads).
-  static constexpr std::size_t kMinChunk = 64, kMaxChunk = 512;
+  static constexpr std::size_t kMinChunk = 64, kMaxChunk = 512;  // powers of two (chunk_of)
   static std::size_t chunk_for(std::size_t n) {
     std::size_t c = kMinChunk;
     while (c < kMaxChunk && n / (2 * c) >= 32) c *= 2;  // at least 32 chunks
     return c;
   }
   std::size_t chunk = kMinChunk;  // set at each build, from the particle count
+  unsigned chunk_shift = 6;       // chunk = 2^chunk_shift: a particle's chunk without a division
+  std::size_t chunk_of(std::size_t a) const { return a >> chunk_shift; }
   static constexpr int kPart = 12;  // per-particle record for the pair loop
   static constexpr int kLoad = 6;   // per-pair record of the load on j
   std::vector<double> xr;           // x, y, z, r per particle (the detection test)
@@ -94,7 +98,8 @@ struct DemEngine::Impl {
   std::size_t hand_over_slots = 0;
   std::unique_ptr<detail::HandOver[]> hand_over;
 
-  Impl(SimState& st, EngineOptions o) : s(st), opt(o) {}
+  Impl(SimState& st, EngineOptions o)
+      : s(st), opt(o), run_search(detail::run_search_for(simd_level())) {}
 
   // neighbour_list.cpp
   void build();

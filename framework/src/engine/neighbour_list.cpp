@@ -2,6 +2,7 @@
 // Verlet candidates (a half list by global id, cut-off r_i + r_j + skin), particle-wall
 // candidates, and the carry-over of contact history onto the new list.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -41,6 +42,7 @@ void DemEngine::Impl::build() {
   if (opt.skin <= 0) opt.skin = n ? 0.2 * rmin : 1e-4;  // 0.1 x smallest diameter
   s.skin = opt.skin;
   chunk = chunk_for(n);  // the force pass's chunks for this list (engine_impl.hpp)
+  chunk_shift = static_cast<unsigned>(std::countr_zero(chunk));
   stats.chunk = chunk;
 
   if (n == 0) {
@@ -108,14 +110,16 @@ void DemEngine::Impl::build() {
     for (std::size_t a = 0; a < n; ++a) clist[fill[pc[a]]++] = static_cast<std::uint32_t>(a);
   }
 
-  // The particles' centres and radii in cell order: the three cells of a neighbour row
-  // (x - 1, x, x + 1) are one contiguous run of clist, so a particle's search reads nine
-  // runs of packed records instead of 27 scattered cells.
-  cell_xr.resize(4 * n);
+  // The particles' centres and radii in cell order, a column each: the three cells of a
+  // neighbour row (x - 1, x, x + 1) are one contiguous run of clist, so a particle's
+  // search reads nine runs instead of 27 scattered cells (cell_search.hpp).
+  cell_cols.resize(4 * n);
+  const detail::CellColumns cc{cell_cols.data(), cell_cols.data() + n, cell_cols.data() + 2 * n,
+                               cell_cols.data() + 3 * n, clist.data()};
   for (std::size_t q = 0; q < n; ++q) {
     const std::uint32_t a = clist[q];
-    double* r = cell_xr.data() + 4 * q;
-    r[0] = P.x[a]; r[1] = P.y[a]; r[2] = P.z[a]; r[3] = P.radius[a];
+    cell_cols[q] = P.x[a]; cell_cols[n + q] = P.y[a]; cell_cols[2 * n + q] = P.z[a];
+    cell_cols[3 * n + q] = P.radius[a];
   }
   // the highest particle index in each cell: a run whose cells hold none above a is skipped
   // (after a spatial sort, the runs below and behind a's cell)
@@ -124,15 +128,12 @@ void DemEngine::Impl::build() {
     if (cstart[c + 1] > cstart[c]) cell_top[c] = clist[cstart[c + 1] - 1];  // ascending in a cell
   const double skin = opt.skin;
   // Partners b > a of particle a within r_a + r_b + skin, written from out[w] on (room
-  // for every particle of the runs is made first); returns the new w. Branch-free: each
-  // particle of a run is written and kept only if it is a partner (the old test per
-  // particle, b <= a then the distance, mispredicted about half the time).
+  // for every particle of the runs is made first); returns the new w.
   const long nx = dims[0], ny = dims[1], nz = dims[2];
   auto search = [&](std::size_t a, std::vector<std::uint32_t>& out, std::size_t w) {
     const long c = pc[a];
     const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
     const long x_lo = std::max(cx - 1, 0L), x_hi = std::min(cx + 1, nx - 1);
-    const double xa = P.x[a], ya = P.y[a], za = P.z[a], ra = P.radius[a] + skin;
     const std::uint32_t self = static_cast<std::uint32_t>(a);
     for (long z = std::max(cz - 1, 0L); z <= std::min(cz + 1, nz - 1); ++z)
       for (long y = std::max(cy - 1, 0L); y <= std::min(cy + 1, ny - 1); ++y) {
@@ -142,16 +143,7 @@ void DemEngine::Impl::build() {
         if (top <= self) continue;  // no partner above a here
         const std::uint32_t q0 = cstart[row + x_lo], q1 = cstart[row + x_hi + 1];
         if (w + (q1 - q0) > out.size()) out.resize(2 * (w + (q1 - q0)));
-        const double* __restrict R = cell_xr.data();
-        const std::uint32_t* __restrict L = clist.data();
-        std::uint32_t* __restrict o = out.data();
-        for (std::uint32_t q = q0; q < q1; ++q) {
-          const double* B = R + 4 * std::size_t(q);
-          const double ex = xa - B[0], ey = ya - B[1], ez = za - B[2], cut = ra + B[3];
-          const std::uint32_t b = L[q];
-          o[w] = b;
-          w += (ex * ex + ey * ey + ez * ez < cut * cut) & (b > self);
-        }
+        w = run_search(cc, q0, q1, P.x[a], P.y[a], P.z[a], P.radius[a] + skin, self, out.data(), w);
       }
     return w;
   };
@@ -216,7 +208,7 @@ void DemEngine::Impl::build() {
   // CSR of the pairs whose partner (the particle that is not the row's) lies in another
   // chunk than the row, by partner (pair indices ascending: fixed gather order). A pair
   // within one chunk hands its partner the load in the chunk's own loop (force_pass.cpp).
-  auto crosses = [&](std::size_t k) { return C.row(k) / chunk != C.partner(k) / chunk; };
+  auto crosses = [&](std::size_t k) { return chunk_of(C.row(k)) != chunk_of(C.partner(k)); };
   pj_start.assign(n + 1, 0);
   for (std::size_t k = 0; k < npairs; ++k) pj_start[C.partner(k) + 1] += crosses(k);
   for (std::size_t a = 0; a < n; ++a) pj_start[a + 1] += pj_start[a];
@@ -310,11 +302,11 @@ void DemEngine::Impl::index_gather_sources() {
     std::uint32_t lowest = static_cast<std::uint32_t>(c);  // its own rows
     const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
     for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e)
-      lowest = std::min(lowest, static_cast<std::uint32_t>(pp_cand.row(pj_list[e]) / chunk));
+      lowest = std::min(lowest, static_cast<std::uint32_t>(chunk_of(pp_cand.row(pj_list[e]))));
     gather_from[c] = lowest;
     std::uint32_t highest = static_cast<std::uint32_t>(c);
     for (std::uint32_t k = pp_cand.start[a0]; k < pp_cand.start[a1]; ++k)
-      highest = std::max(highest, static_cast<std::uint32_t>(pp_cand.partner(k) / chunk));
+      highest = std::max(highest, static_cast<std::uint32_t>(chunk_of(pp_cand.partner(k))));
     reach[c] = highest;
   }
 }
