@@ -50,6 +50,8 @@ struct DemEngine::Impl {
   // per chunk: the highest chunk holding a partner of its rows (whose records its pairs read)
   std::vector<std::uint32_t> reach;
   std::vector<std::vector<std::uint32_t>> found;  // the build's per-thread search buffers
+  std::vector<std::vector<std::uint32_t>> pj_count;    // per thread: its pairs by partner
+  std::vector<std::vector<std::uint32_t>> wall_found;  // per thread: its wall candidates
   std::vector<double> cell_cols;  // the build's x, y, z, r columns in cell order
   detail::RunSearch run_search;   // the search's inner loop at this CPU's vector level
   std::vector<std::uint32_t> cell_top;  // the build's highest particle index per cell

@@ -166,7 +166,18 @@ void DemEngine::Impl::build() {
   C.start.assign(n + 1, 0);
   const std::size_t nmat = s.materials.size() ? s.materials.size() : 1;
   found.resize(nt);  // kept between builds: no page faults for fresh buffers
+  pj_count.resize(nt);
+  wall_found.resize(nt);
   std::size_t npairs = 0;
+  // A pair whose partner (the particle that is not the row's) lies in another chunk than
+  // the row goes into a CSR by partner, pair indices ascending (a fixed gather order); a
+  // pair within one chunk hands its partner the load in the chunk's own loop
+  // (force_pass.cpp). Each thread counts its rows' such pairs by partner; a partner's
+  // entries then take thread 0's pairs first, and so on: ascending, whatever the team.
+  auto crosses = [&](std::size_t k) { return chunk_of(C.row(k)) != chunk_of(C.partner(k)); };
+  const auto& W = s.walls.list;  // particle-wall candidates: by particle, walls ascending
+  auto& D = pw_cand;
+  D.start.assign(n + 1, 0);
 #pragma omp parallel num_threads(nt)
   {
     const std::size_t tid = std::size_t(omp_get_thread_num()), team = std::size_t(omp_get_num_threads());
@@ -187,9 +198,15 @@ void DemEngine::Impl::build() {
       C.i.resize(npairs);
       C.j.resize(npairs);
       C.pair_type.resize(npairs);
+      C.slot.resize(npairs);
     }
+    auto& count = pj_count[tid];
+    count.assign(n, 0);
+    auto& walls = wall_found[tid];
+    walls.clear();
     if (first < last) {
       std::copy(buf.begin(), buf.begin() + std::ptrdiff_t(w), C.j.begin() + C.start[first]);
+      std::fill(C.slot.begin() + C.start[first], C.slot.begin() + C.start[last], 0u);
       for (std::size_t a = first; a < last; ++a) {
         // within one particle, partners by index: locality and a fixed order; the roles
         // i and j by global id, so a re-sort never swaps them (history keeps its sign)
@@ -200,48 +217,56 @@ void DemEngine::Impl::build() {
           C.i[q] = a_first ? static_cast<std::uint32_t>(a) : b;
           C.j[q] = a_first ? b : static_cast<std::uint32_t>(a);
           C.pair_type[q] = static_cast<std::uint16_t>(P.material[C.i[q]] * nmat + P.material[C.j[q]]);
+          count[C.partner(q)] += crosses(q);
         }
+        for (std::size_t wi = 0; wi < W.size(); ++wi) {
+          const double d = W[wi].n[0] * P.x[a] + W[wi].n[1] * P.y[a] + W[wi].n[2] * P.z[a] - W[wi].offset;
+          if (d < P.radius[a] + skin) walls.push_back(static_cast<std::uint32_t>(wi));
+        }
+        D.start[a + 1] = static_cast<std::uint32_t>(walls.size());  // this thread's, so far
       }
     }
-  }
-  C.slot.assign(npairs, 0);
-  // CSR of the pairs whose partner (the particle that is not the row's) lies in another
-  // chunk than the row, by partner (pair indices ascending: fixed gather order). A pair
-  // within one chunk hands its partner the load in the chunk's own loop (force_pass.cpp).
-  auto crosses = [&](std::size_t k) { return chunk_of(C.row(k)) != chunk_of(C.partner(k)); };
-  pj_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < npairs; ++k) pj_start[C.partner(k) + 1] += crosses(k);
-  for (std::size_t a = 0; a < n; ++a) pj_start[a + 1] += pj_start[a];
-  pj_list.resize(pj_start[n]);
-  pj_owner.resize(pj_start[n]);
-  for (std::size_t a = 0; a < n; ++a)
-    std::fill(pj_owner.begin() + pj_start[a], pj_owner.begin() + pj_start[a + 1], std::uint32_t(a));
-  {
-    std::vector<std::uint32_t> fill(pj_start.begin(), pj_start.end() - 1);
-    for (std::size_t a = 0; a < n; ++a)
-      for (std::uint32_t k = C.start[a]; k < C.start[a + 1]; ++k)
-        if (crosses(k)) pj_list[fill[C.partner(k)]++] = k;
+#pragma omp barrier
+#pragma omp single
+    {
+      pj_start.assign(n + 1, 0);
+      for (std::size_t b = 0; b < n; ++b) {
+        std::uint32_t at = pj_start[b];
+        for (std::size_t t = 0; t < team; ++t) {
+          const std::uint32_t c = pj_count[t][b];
+          pj_count[t][b] = at;  // where thread t's pairs with partner b go
+          at += c;
+        }
+        pj_start[b + 1] = at;
+      }
+      pj_list.resize(pj_start[n]);
+      pj_owner.resize(pj_start[n]);
+      std::uint32_t before = 0;  // the earlier threads' wall candidates
+      for (std::size_t t = 0; t < team; ++t) {
+        const std::size_t b0 = block[t], b1 = t + 1 == team ? n : block[t + 1];
+        for (std::size_t a = b0; a < b1; ++a) D.start[a + 1] += before;
+        before += static_cast<std::uint32_t>(wall_found[t].size());
+      }
+      D.i.resize(before);
+      D.j.resize(before);
+      D.pair_type.resize(before);
+      D.slot.assign(before, 0);
+    }
+    if (first < last) {
+      for (std::uint32_t k = C.start[first]; k < C.start[last]; ++k)
+        if (crosses(k)) pj_list[count[C.partner(k)]++] = k;
+      for (std::size_t b = first; b < last; ++b)
+        std::fill(pj_owner.begin() + pj_start[b], pj_owner.begin() + pj_start[b + 1], std::uint32_t(b));
+      for (std::size_t a = first, e = D.start[first]; a < last; ++a)
+        for (; e < D.start[a + 1]; ++e) {
+          const std::uint32_t wi = walls[e - D.start[first]];
+          D.i[e] = static_cast<std::uint32_t>(a);
+          D.j[e] = wi;
+          D.pair_type[e] = static_cast<std::uint16_t>(P.material[a] * nmat + W[wi].material);
+        }
+    }
   }
   index_gather_sources();
-
-  // Particle-wall candidates, grouped by particle, walls ascending.
-  const auto& W = s.walls.list;
-  auto& D = pw_cand;
-  D.start.assign(n + 1, 0);
-  D.i.clear(); D.j.clear(); D.pair_type.clear();
-  for (std::size_t a = 0; a < n; ++a) {
-    for (std::size_t wi = 0; wi < W.size(); ++wi) {
-      const auto& w = W[wi];
-      const double d = w.n[0] * P.x[a] + w.n[1] * P.y[a] + w.n[2] * P.z[a] - w.offset;
-      if (d < P.radius[a] + skin) {
-        D.i.push_back(static_cast<std::uint32_t>(a));
-        D.j.push_back(static_cast<std::uint32_t>(wi));
-        D.pair_type.push_back(static_cast<std::uint16_t>(P.material[a] * nmat + w.material));
-      }
-    }
-    D.start[a + 1] = static_cast<std::uint32_t>(D.j.size());
-  }
-  D.slot.assign(D.j.size(), 0);
 
   carry_history(order.empty() ? nullptr : &order);
   reserve_pair_storage();
