@@ -17,10 +17,10 @@ struct CellColumns {
 };
 
 // Writes, from out[w] on, the indices b > self of the run [q0, q1) whose centre lies
-// closer to (xa, ya, za) than reach + r_b; returns the new w. out must have room for
-// every particle of the run.
+// closer to (xa, ya, za) than (ra + r_b) + skin (rounded in that order, as the list always
+// was); returns the new w. out must have room for every particle of the run.
 using RunSearch = std::size_t (*)(const CellColumns& c, std::uint32_t q0, std::uint32_t q1,
-                                  double xa, double ya, double za, double reach,
+                                  double xa, double ya, double za, double ra, double skin,
                                   std::uint32_t self, std::uint32_t* out, std::size_t w);
 
 // The widest version for `level`: AVX-512 where the CPU has it, else the scalar loop

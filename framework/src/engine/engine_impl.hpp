@@ -4,6 +4,7 @@
 //   force_pass.cpp      per step: contact detection, models, force gather
 //   dem_engine.cpp      integration, health checks, checkpoints, the public API
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <exception>
 #include <memory>
@@ -52,7 +53,6 @@ struct DemEngine::Impl {
   std::vector<std::vector<std::uint32_t>> found;  // the build's per-thread search buffers
   std::vector<std::vector<std::uint32_t>> pj_count;    // per thread: its pairs by partner
   std::vector<std::vector<std::uint32_t>> wall_found;  // per thread: its wall candidates
-  std::vector<double> cell_cols;  // the build's x, y, z, r columns in cell order
   detail::RunSearch run_search;   // the search's inner loop at this CPU's vector level
   std::vector<std::uint32_t> cell_top;  // the build's highest particle index per cell
   std::vector<double> x0, y0, z0;  // positions at the last build
@@ -74,7 +74,9 @@ struct DemEngine::Impl {
   // record and no gather) and there are fewer chunks to hand over (measured on the bench
   // scene, 18k particles: 512 gave 1.11 x the loop throughput of 64 on one thread,
   // 1.08-1.10 x on two; 1024 was slower on two threads).
-  static constexpr std::size_t kMinChunk = 64, kMaxChunk = 512;  // powers of two (chunk_of)
+  static constexpr std::size_t kMinChunk = 64, kMaxChunk = 512;
+  static_assert(std::has_single_bit(kMinChunk) && std::has_single_bit(kMaxChunk),
+                "chunk_of finds a particle's chunk by a shift");
   static std::size_t chunk_for(std::size_t n) {
     std::size_t c = kMinChunk;
     while (c < kMaxChunk && n / (2 * c) >= 32) c *= 2;  // at least 32 chunks
@@ -85,7 +87,7 @@ struct DemEngine::Impl {
   std::size_t chunk_of(std::size_t a) const { return a >> chunk_shift; }
   static constexpr int kPart = 12;  // per-particle record for the pair loop
   static constexpr int kLoad = 6;   // per-pair record of the load on j
-  std::vector<double> xr;           // x, y, z, r per particle (the detection test)
+  std::vector<double> xr;           // x, y, z, r per particle (the detection test; a build's scratch)
   std::vector<double> pk;           // kPart doubles per particle
   std::vector<std::uint32_t> touch_pp, touch_pw;  // touching candidates, per chunk range
   std::vector<std::uint32_t> count_pp, count_pw;  // per chunk, then its first contact

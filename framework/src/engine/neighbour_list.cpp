@@ -112,14 +112,15 @@ void DemEngine::Impl::build() {
 
   // The particles' centres and radii in cell order, a column each: the three cells of a
   // neighbour row (x - 1, x, x + 1) are one contiguous run of clist, so a particle's
-  // search reads nine runs instead of 27 scattered cells (cell_search.hpp).
-  cell_cols.resize(4 * n);
-  const detail::CellColumns cc{cell_cols.data(), cell_cols.data() + n, cell_cols.data() + 2 * n,
-                               cell_cols.data() + 3 * n, clist.data()};
+  // search reads nine runs instead of 27 scattered cells (cell_search.hpp). They borrow
+  // xr, the force pass's detection records (4 doubles a particle too), which the next
+  // pass packs afresh before it reads them.
+  xr.resize(4 * n);
+  double* cols = xr.data();
+  const detail::CellColumns cc{cols, cols + n, cols + 2 * n, cols + 3 * n, clist.data()};
   for (std::size_t q = 0; q < n; ++q) {
     const std::uint32_t a = clist[q];
-    cell_cols[q] = P.x[a]; cell_cols[n + q] = P.y[a]; cell_cols[2 * n + q] = P.z[a];
-    cell_cols[3 * n + q] = P.radius[a];
+    cols[q] = P.x[a]; cols[n + q] = P.y[a]; cols[2 * n + q] = P.z[a]; cols[3 * n + q] = P.radius[a];
   }
   // the highest particle index in each cell: a run whose cells hold none above a is skipped
   // (after a spatial sort, the runs below and behind a's cell)
@@ -143,7 +144,7 @@ void DemEngine::Impl::build() {
         if (top <= self) continue;  // no partner above a here
         const std::uint32_t q0 = cstart[row + x_lo], q1 = cstart[row + x_hi + 1];
         if (w + (q1 - q0) > out.size()) out.resize(2 * (w + (q1 - q0)));
-        w = run_search(cc, q0, q1, P.x[a], P.y[a], P.z[a], P.radius[a] + skin, self, out.data(), w);
+        w = run_search(cc, q0, q1, P.x[a], P.y[a], P.z[a], P.radius[a], skin, self, out.data(), w);
       }
     return w;
   };
@@ -220,7 +221,8 @@ void DemEngine::Impl::build() {
           count[C.partner(q)] += crosses(q);
         }
         for (std::size_t wi = 0; wi < W.size(); ++wi) {
-          const double d = W[wi].n[0] * P.x[a] + W[wi].n[1] * P.y[a] + W[wi].n[2] * P.z[a] - W[wi].offset;
+          const auto& wl = W[wi];
+          const double d = wl.n[0] * P.x[a] + wl.n[1] * P.y[a] + wl.n[2] * P.z[a] - wl.offset;
           if (d < P.radius[a] + skin) walls.push_back(static_cast<std::uint32_t>(wi));
         }
         D.start[a + 1] = static_cast<std::uint32_t>(walls.size());  // this thread's, so far
