@@ -238,7 +238,7 @@ std::vector<std::pair<std::string, std::size_t>> DemEngine::memory_bytes() const
                            cap(m.loads) + cap(m.chunk_worst);
   std::size_t rest = cap(m.pj_start) + cap(m.pj_list) + cap(m.pj_owner) + cap(m.gather_from) +
                      cap(m.reach) + cap(m.x0) + cap(m.y0) + cap(m.z0) +
-                     cap(m.cell_top);
+                     cap(m.cell_cols) + cap(m.cell_top);
   for (const auto* v : {&m.found, &m.pj_count, &m.wall_found})
     for (const auto& b : *v) rest += cap(b);
   return {{"particles", particles},

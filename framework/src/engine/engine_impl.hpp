@@ -54,6 +54,7 @@ struct DemEngine::Impl {
   std::vector<std::vector<std::uint32_t>> pj_count;    // per thread: its pairs by partner
   std::vector<std::vector<std::uint32_t>> wall_found;  // per thread: its wall candidates
   detail::RunSearch run_search;   // the search's inner loop at this CPU's vector level
+  std::vector<double> cell_cols;  // the build's x, y, z, r columns in cell order
   std::vector<std::uint32_t> cell_top;  // the build's highest particle index per cell
   std::vector<double> x0, y0, z0;  // positions at the last build
   std::vector<double> wall_offset0;  // wall offsets at the last build
@@ -87,7 +88,7 @@ struct DemEngine::Impl {
   std::size_t chunk_of(std::size_t a) const { return a >> chunk_shift; }
   static constexpr int kPart = 12;  // per-particle record for the pair loop
   static constexpr int kLoad = 6;   // per-pair record of the load on j
-  std::vector<double> xr;           // x, y, z, r per particle (the detection test; a build's scratch)
+  std::vector<double> xr;           // x, y, z, r per particle (the detection test)
   std::vector<double> pk;           // kPart doubles per particle
   std::vector<std::uint32_t> touch_pp, touch_pw;  // touching candidates, per chunk range
   std::vector<std::uint32_t> count_pp, count_pw;  // per chunk, then its first contact

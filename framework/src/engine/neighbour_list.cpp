@@ -112,11 +112,11 @@ void DemEngine::Impl::build() {
 
   // The particles' centres and radii in cell order, a column each: the three cells of a
   // neighbour row (x - 1, x, x + 1) are one contiguous run of clist, so a particle's
-  // search reads nine runs instead of 27 scattered cells (cell_search.hpp). They borrow
-  // xr, the force pass's detection records (4 doubles a particle too), which the next
-  // pass packs afresh before it reads them.
-  xr.resize(4 * n);
-  double* cols = xr.data();
+  // search reads nine runs instead of 27 scattered cells (cell_search.hpp). (Borrowing
+  // the force pass's xr for them instead cost 2 % on two threads: written here by one
+  // thread, its lines then had to move to the thread that packs them.)
+  cell_cols.resize(4 * n);
+  double* cols = cell_cols.data();
   const detail::CellColumns cc{cols, cols + n, cols + 2 * n, cols + 3 * n, clist.data()};
   for (std::size_t q = 0; q < n; ++q) {
     const std::uint32_t a = clist[q];
