@@ -6,7 +6,8 @@
 // All levels give the same bits: the build turns off the contraction of a * b + c into
 // FMA (-ffp-contract=off), and what the loops use (+, -, *, /, sqrt, selects) is rounded
 // the same in every lane of every width. Kernels.EveryVectorLevelGivesTheSameBits
-// (tests/contact/test_kernels.cpp) and Engine.ResultsDoNotDependOnTheVectorLevel
+// (tests/contact/test_kernels.cpp), CellSearch.EveryLevelListsTheDefinitionsPartnersInOrder
+// (tests/engine/test_cell_search.cpp) and Engine.ResultsDoNotDependOnTheVectorLevel
 // (tests/engine/test_engine.cpp) check it.
 
 namespace grainlab {

@@ -84,8 +84,8 @@ struct DemEngine::Impl {
     return c;
   }
   std::size_t chunk = kMinChunk;  // set at each build, from the particle count
-  unsigned chunk_shift = 6;       // chunk = 2^chunk_shift: a particle's chunk without a division
-  std::size_t chunk_of(std::size_t a) const { return a >> chunk_shift; }
+  // a particle's chunk: a shift, not a division (chunk is a power of two)
+  std::size_t chunk_of(std::size_t a) const { return a >> std::countr_zero(chunk); }
   static constexpr int kPart = 12;  // per-particle record for the pair loop
   static constexpr int kLoad = 6;   // per-pair record of the load on j
   std::vector<double> xr;           // x, y, z, r per particle (the detection test)

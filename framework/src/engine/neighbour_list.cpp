@@ -2,7 +2,6 @@
 // Verlet candidates (a half list by global id, cut-off r_i + r_j + skin), particle-wall
 // candidates, and the carry-over of contact history onto the new list.
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -42,7 +41,6 @@ void DemEngine::Impl::build() {
   if (opt.skin <= 0) opt.skin = n ? 0.2 * rmin : 1e-4;  // 0.1 x smallest diameter
   s.skin = opt.skin;
   chunk = chunk_for(n);  // the force pass's chunks for this list (engine_impl.hpp)
-  chunk_shift = static_cast<unsigned>(std::countr_zero(chunk));
   stats.chunk = chunk;
 
   if (n == 0) {
