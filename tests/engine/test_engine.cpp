@@ -174,6 +174,38 @@ TEST(Engine, TheKickInTheForcePassGivesTheSameBits) {
   omp_set_num_threads(before);
 }
 
+TEST(Engine, TheKickSumsTheKineticEnergyAPassWould) {
+  // The fused pass sums each chunk's kinetic energy as it kicks it, and the chunks in
+  // order: the scheduler's metric takes that sum instead of a pass of its own, so it must
+  // be kinetic_energy()'s bits exactly, at every step, on one thread and on two (a
+  // different grouping of the same terms differs in the last bits: 300 particles make
+  // five chunks). Without a fused kick this step it is kinetic_energy() itself.
+  const int before = omp_get_max_threads();
+  std::vector<double> series[2];
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Scene a(EngineOptions{});
+    EXPECT_EQ(a.engine->kinetic_energy_after_kick(), a.engine->kinetic_energy());  // setup: no kick
+    Stepper fused(*a.engine, a.s);
+    for (int k = 0; k < 300; ++k) {
+      fused.step();
+      const double kicked = a.engine->kinetic_energy_after_kick(), pass = a.engine->kinetic_energy();
+      ASSERT_EQ(kicked, pass) << "step " << k << ", " << threads << " threads";
+      series[threads - 1].push_back(kicked);
+    }
+    ASSERT_GT(a.engine->stats().contacts, 15u);
+    ASSERT_GT(series[threads - 1].back(), 0.0);
+    // the separate passes (a post_force action): no energy from the kick, the pass's value
+    Stepper separate(*a.engine, a.s);
+    separate.add(Phase::post_force, [](SimState&) {});
+    separate.step();
+    a.s.particles.vx[0] += 1.0;  // after the kick: only a pass sees it
+    EXPECT_EQ(a.engine->kinetic_energy_after_kick(), a.engine->kinetic_energy());
+  }
+  EXPECT_EQ(series[0], series[1]);
+  omp_set_num_threads(before);
+}
+
 TEST(Engine, HistorySurvivesRebuildAndReorder) {
   // Run A rebuilds only when the skin requires it and never sorts; run B rebuilds and
   // re-sorts the particles every step. If a tangential or rolling spring were lost at a

@@ -70,6 +70,12 @@ class DemEngine {
   std::vector<std::pair<std::string, std::size_t>> memory_bytes() const;
 
   double kinetic_energy() const;   // translational + rotational
+  // The kinetic energy this step's compute_forces_and_kick summed as it kicked, the same
+  // bits as kinetic_energy() then, without a pass of its own; kinetic_energy() when this
+  // step had no such pass. Only for a caller that knows nothing has changed the
+  // velocities since (the scheduler's metric: no component acts after the kick but
+  // servos, which move walls).
+  double kinetic_energy_after_kick() const;
   double max_overlap_fraction() const;
   const EngineStats& stats() const;
   double skin() const;

@@ -40,6 +40,7 @@ struct Particles {
 
   std::size_t size() const { return id.size(); }
   void resize(std::size_t n);
+  void reserve(std::size_t n);  // room for n particles: add() then does not reallocate
   // Appends a solid sphere; mass and inertia follow from radius and density.
   void add(std::int64_t gid, double px, double py, double pz, double r, double density,
            std::uint16_t mat, double pvx = 0, double pvy = 0, double pvz = 0,

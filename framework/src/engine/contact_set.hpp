@@ -127,7 +127,11 @@ class ContactSet {
       at[c] = cursor;
       cursor += (bytes[c] + kPage - 1) / kPage * kPage + kLine;
     }
-    auto arena = std::make_unique<std::byte[]>(cursor + kLine);  // zero-filled
+    // Not zero-filled: a page is touched only once pairs reach it (zero-filling faulted in
+    // all of the bench scene's 17 MB at the first build, 50 ms of a 190 ms start in this
+    // VM, though the contacts fill only a third of it: the capacity follows the
+    // candidates). Nothing reads a pair at or beyond n but the leading zeros set below.
+    auto arena = std::make_unique_for_overwrite<std::byte[]>(cursor + kLine);
     std::byte* base = arena.get();
     base += (kLine - reinterpret_cast<std::uintptr_t>(base) % kLine) % kLine;
     auto col = [&](std::size_t c) { return base + at[c]; };
@@ -147,8 +151,11 @@ class ContactSet {
     for (std::size_t c = 0; c < ncol; ++c) {
       h[c] = reinterpret_cast<double*>(col(3 + kGeo + 2 * c)) + 1;
       hp[c] = reinterpret_cast<double*>(col(4 + kGeo + 2 * c)) + 1;
+      h[c][-1] = hp[c][-1] = 0.0;  // "no history": what a new contact's index -1 reads
       if (from[c] >= 0 && std::size_t(from[c]) < hist.size())
         std::copy(hist[from[c]], hist[from[c]] + keep, h[c]);
+      else
+        std::fill(h[c], h[c] + keep, 0.0);
     }
     hist.swap(h);
     hist_prev.swap(hp);

@@ -49,6 +49,7 @@ void DemEngine::Impl::half_kick() {
 // The first half kick and the drift in one pass over the particles.
 void DemEngine::Impl::kick_and_drift() {
   Particles& P = s.particles;
+  kicked_energy_step = -1;  // the velocities change
   const std::size_t n = P.size();
   const double dt = s.dt, h = 0.5 * s.dt;
   if (x0.size() != n) {  // particles added since the build: measure from here, rebuild
@@ -258,15 +259,15 @@ double DemEngine::kinetic_energy() const {
 #pragma omp parallel
   {
     const auto [a0, a1] = m.particles_of(omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t b = a0 / block; b * block < a1; ++b) {
-      double e = 0;
-      for (std::size_t a = b * block; a < std::min(n, (b + 1) * block); ++a)
-        e += 0.5 * P.mass[a] * (P.vx[a] * P.vx[a] + P.vy[a] * P.vy[a] + P.vz[a] * P.vz[a]) +
-             0.5 * P.inertia[a] * (P.wx[a] * P.wx[a] + P.wy[a] * P.wy[a] + P.wz[a] * P.wz[a]);
-      part[b] = e;
-    }
+    for (std::size_t b = a0 / block; b * block < a1; ++b)
+      part[b] = detail::kinetic_energy_of(P, b * block, std::min(n, (b + 1) * block));
   }
   return std::accumulate(part.begin(), part.end(), 0.0);
+}
+
+double DemEngine::kinetic_energy_after_kick() const {
+  const Impl& m = *impl_;
+  return m.kicked_energy_step == m.s.step ? m.kicked_energy : kinetic_energy();
 }
 
 double DemEngine::max_overlap_fraction() const { return impl_->worst_overlap; }

@@ -14,6 +14,7 @@
 
 #include "cell_search.hpp"
 #include "contact_set.hpp"
+#include "scratch_vector.hpp"
 #include "work_split.hpp"
 #include "grainlab/dem_engine.hpp"
 
@@ -88,13 +89,19 @@ struct DemEngine::Impl {
   std::size_t chunk_of(std::size_t a) const { return a >> std::countr_zero(chunk); }
   static constexpr int kPart = 12;  // per-particle record for the pair loop
   static constexpr int kLoad = 6;   // per-pair record of the load on j
-  std::vector<double> xr;           // x, y, z, r per particle (the detection test)
-  std::vector<double> pk;           // kPart doubles per particle
-  std::vector<std::uint32_t> touch_pp, touch_pw;  // touching candidates, per chunk range
+  // (scratch: written in the pass before it is read; see scratch_vector.hpp)
+  detail::ScratchVector<double> xr;  // x, y, z, r per particle (the detection test)
+  detail::ScratchVector<double> pk;  // kPart doubles per particle
+  detail::ScratchVector<std::uint32_t> touch_pp, touch_pw;  // touching candidates, per chunk range
   std::vector<std::uint32_t> count_pp, count_pw;  // per chunk, then its first contact
-  std::vector<std::uint32_t> src_pp, src_pw;      // per contact: 1 + its last-step place
-  std::vector<double> loads;        // kLoad per contact, after a zero record at 0
+  detail::ScratchVector<std::uint32_t> src_pp, src_pw;  // per contact: 1 + its last-step place
+  detail::ScratchVector<double> loads;  // kLoad per contact, after a zero record at 0
   std::vector<double> chunk_worst;  // largest overlap fraction per chunk
+  // the kinetic energy per chunk as the fused pass kicked it, and their sum with the step
+  // it holds for (-1: none since; see DemEngine::kinetic_energy_after_kick)
+  std::vector<double> chunk_energy;
+  double kicked_energy = 0;
+  std::int64_t kicked_energy_step = -1;
   // the hand-over between threads (force_pass.cpp, plan_hand_over)
   detail::WorkSplit split;  // the threads' ranges of chunks
   std::vector<std::size_t> need, tail_from;
@@ -150,6 +157,17 @@ inline void half_kick_one(Particles& P, std::size_t a, double h) {
   const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
   P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
   P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
+}
+
+// The kinetic energy (translational + rotational) of particles [a0, a1), summed in index
+// order: the one expression of DemEngine::kinetic_energy's blocks and the fused force
+// pass's chunks, so both give the same bits.
+inline double kinetic_energy_of(const Particles& P, std::size_t a0, std::size_t a1) {
+  double e = 0;
+  for (std::size_t a = a0; a < a1; ++a)
+    e += 0.5 * P.mass[a] * (P.vx[a] * P.vx[a] + P.vy[a] * P.vy[a] + P.vz[a] * P.vz[a]) +
+         0.5 * P.inertia[a] * (P.wx[a] * P.wx[a] + P.wy[a] * P.wy[a] + P.wz[a] * P.wz[a]);
+  return e;
 }
 
 // A non-finite position, velocity, force or spin of particle a (the health scan).

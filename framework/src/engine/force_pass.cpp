@@ -25,6 +25,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <numeric>
 #include <thread>
 
 #include <omp.h>
@@ -216,8 +217,12 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
       TY[a] += -ra * (nz * ftx - nx * ftz) + pw.my[q];
       TZ[a] += -ra * (nx * fty - ny * ftx) + pw.mz[q];
     }
-    if (kick)  // the chunk's loads are complete: the final half kick, as half_kick() does it
+    if (kick) {  // the chunk's loads are complete: the final half kick, as half_kick() does it
       for (std::size_t a = a0; a < a1; ++a) detail::half_kick_one(P, a, h);
+      // and its kinetic energy while its velocities are in cache (a pass of its own over
+      // the particles was 2-3 % of a bench step)
+      chunk_energy[c] = detail::kinetic_energy_of(P, a0, a1);
+    }
     if (kick && scan) trouble |= unhealthy(a0, a1);  // the chunk's state for this step is final
   };
 
@@ -234,6 +239,8 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
   }
   count_pp[0] = count_pw[0] = 0;
   scanned_trouble = 0;
+  kicked_energy_step = -1;
+  chunk_energy.resize(chunks);
   bool wrong_team = false;
 
   // No barrier inside the pass where a thread waits only for its neighbours: packed (its
@@ -506,6 +513,10 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
 
   worst_overlap = 0;
   for (std::size_t c = 0; c < chunks; ++c) worst_overlap = std::max(worst_overlap, chunk_worst[c]);
+  if (kick) {  // in chunk order from zero, as kinetic_energy() adds its blocks
+    kicked_energy = std::accumulate(chunk_energy.begin(), chunk_energy.end(), 0.0);
+    kicked_energy_step = s.step;
+  }
   stats.contacts = pp.n;
   stats.wall_contacts = pw.n;
   // Wall loads: a serial sum in pair order (few thousand contacts; deterministic).

@@ -344,7 +344,8 @@ void DemEngine::Impl::reserve_pair_storage() {
   touch_pw.resize(pw_cand.size());
   src_pp.resize(pp.capacity());
   src_pw.resize(pw.capacity());
-  loads.resize((pp.capacity() + 1) * kLoad, 0.0);  // record 0 stays zero: "no contact"
+  loads.resize((pp.capacity() + 1) * kLoad);
+  std::fill_n(loads.begin(), kLoad, 0.0);  // record 0: "no contact", what the gather reads then
   const std::size_t chunks = (n + chunk - 1) / chunk;
   count_pp.resize(chunks + 1);
   count_pw.resize(chunks + 1);

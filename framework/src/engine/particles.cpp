@@ -16,6 +16,16 @@ void Particles::resize(std::size_t n) {
     for (auto& c : f.columns) c.resize(n, 0.0);
 }
 
+void Particles::reserve(std::size_t n) {
+  id.reserve(n);
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz,
+                  &radius, &mass, &inertia, &inv_mass, &inv_inertia})
+    v->reserve(n);
+  material.reserve(n);
+  for (auto& f : fields)
+    for (auto& c : f.columns) c.reserve(n);
+}
+
 ParticleField& Particles::field(const std::string& name, std::size_t components) {
   if (ParticleField* f = find_field(name)) {
     if (f->columns.size() != components)

@@ -561,12 +561,19 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       k[6] = "wall_contacts_" + w.name;
       wall_keys.push_back(std::move(k));
     }
+    // The kinetic energy the force pass summed as it kicked, unless a component's own
+    // hook may change the velocities after the kick (servos move walls only).
+    bool energy_from_kick = true;
+    for (const Instance* c : active)
+      for (Phase p : c->obj->phases())
+        if (p == Phase::final_integrate || p == Phase::end_of_step) energy_from_kick = false;
     auto publish = [&] {
       s.metrics["time"] = s.time;
       s.metrics["stage_time"] = s.time - stage_t0;
       s.metrics["step"] = double(s.step);
       s.metrics["stage_step"] = double(s.stage_step);
-      s.metrics["kinetic_energy"] = engine.kinetic_energy();
+      s.metrics["kinetic_energy"] =
+          energy_from_kick ? engine.kinetic_energy_after_kick() : engine.kinetic_energy();
       s.metrics["max_overlap_fraction"] = engine.max_overlap_fraction();
       s.metrics["contacts"] = double(engine.stats().contacts);
       for (std::size_t k = 0; k < s.walls.list.size(); ++k) {
