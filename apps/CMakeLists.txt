@@ -1,4 +1,5 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/grainlab/CMakeLists.txt)
   add_subdirectory(grainlab)
 endif()
+add_subdirectory(bench)
 install(DIRECTORY experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/grainlab)

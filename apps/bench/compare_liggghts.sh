@@ -12,7 +12,8 @@
 # for at most --max-wait seconds (default 1800) over the whole run, then goes on and says
 # so. Prints each run, then each side's median (range) wall time, particle-steps/s
 # (particles x steps / wall time), the pairwise time ratio grainlab / LIGGGHTS (median and
-# range) and the CPU model.
+# range) and the CPU model; before and after the pairs, what a cache line costs between
+# CPUs 0 and 1 (build/bin/core_to_core, next to the grainlab binary, when built).
 #
 # Needs build/bin/grainlab (or GRAINLAB=path), python3 and LIGGGHTS (`liggghts` or
 # `lmp_serial` on PATH, or LIGGGHTS=path; Debian: apt-get install liggghts, and openmpi-bin
@@ -31,7 +32,7 @@ while [ $# -gt 0 ]; do
     --steps) steps=$2; shift 2 ;;
     --max-load) max_load=$2; shift 2 ;;
     --max-wait) max_wait=$2; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -95,6 +96,11 @@ run_liggghts() {
   l_loop=$(awk '/^Loop time/ { v = $4 } END { print v }' "$work/l.log")
 }
 
+# the cost of a cache line between CPUs 0 and 1 (build/bin/core_to_core), before and after
+# the pairs: what the second thread's gain depends on, and on a VM it changes
+c2c=$(dirname "$grainlab")/core_to_core
+core_to_core() { if [ -x "$c2c" ] && [ "$(nproc)" -ge 2 ]; then "$c2c" || true; fi; }
+core_to_core
 echo "scene $scene ($exp against $lin), $particles particles x $steps steps,"
 echo "grainlab $threads thread(s) against LIGGGHTS $threads rank(s), $pairs pairs"
 results="$work/results"
@@ -122,5 +128,6 @@ print(f"time ratio grainlab / LIGGGHTS: {statistics.median(q):.3f} ({min(q):.3f}
       f"throughput {1 / statistics.median(q):.2f} x")
 print(f"1-minute load before the pairs: {min(r[3] for r in rows):.2f}-{max(r[3] for r in rows):.2f}")
 EOF
+core_to_core
 echo "CPU: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) logical CPU(s) available"
 echo "$("$grainlab" --version) ${GRAINLAB_SIMD:+(GRAINLAB_SIMD=$GRAINLAB_SIMD)}"
