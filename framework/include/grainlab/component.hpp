@@ -142,7 +142,8 @@ class FluidSolver : public Component, public PorePressureSource {
 class Servo : public Component {
  public:
   // Sets wall speeds (and may publish metrics) from the stresses it reads. Called every
-  // step while its stage is active.
+  // step while its stage is active, after the step's kick: it must not change the
+  // particles (the scheduler's kinetic_energy is the one the kick summed).
   virtual void control(SimState& s, const StressReader& stress) = 0;
 };
 
