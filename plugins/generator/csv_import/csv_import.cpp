@@ -78,7 +78,6 @@ class CsvImport : public Generator {
     const std::vector<std::string> need = {"id", "x", "y", "z", "radius", "density",
                                            "vx", "vy", "vz", "wx", "wy", "wz"};
     std::map<std::string, std::size_t> col;
-    std::vector<std::string_view> cells;
     {
       std::size_t k = 0;
       for (std::size_t p = 0; p < line.size(); ++k) {  // header names keep leading spaces
@@ -100,14 +99,15 @@ class CsvImport : public Generator {
     const std::size_t material_col = per_row_material ? col["material"] : ~std::size_t(0);
     if (mat < 0 && !per_row_material)
       throw InputError(ptr_ + "/material: unknown material '" + material_ + "'");
-    std::size_t at[12];  // the needed columns' places, in the order of `need`
-    for (std::size_t n = 0; n < need.size(); ++n) at[n] = col[need[n]];
+    std::vector<std::size_t> at;  // the needed columns' places, in the order of `need`
+    for (const auto& n : need) at.push_back(col[n]);
     const std::size_t ncols = col.size();
     std::vector<double> v(ncols);
     const std::size_t rows = std::size_t(std::count(text.begin(), text.end(), '\n')) + 1;
     std::unordered_map<std::int64_t, std::size_t> seen;  // id -> line
     seen.reserve(rows);
     s.particles.reserve(s.particles.size() + rows);
+    std::vector<std::string_view> cells;
     std::size_t lineno = 1, added = 0;
     while (next_line(line)) {
       ++lineno;
