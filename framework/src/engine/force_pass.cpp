@@ -64,7 +64,13 @@ std::uint32_t detect_pairs(std::uint32_t k0, std::uint32_t k1, const double* __r
     const bool t = ex * ex + ey * ey + ez * ez < sum * sum;
     T[w] = k;  // branch-free: written always, kept only if touching
     w += t;
-    slot[k] &= 0u - std::uint32_t(t);  // a pair that separates loses its history
+    // a pair that separates loses its history. Stored only then (rare, so the branch is
+    // predicted): a store of the same value would still take the line from a thread that
+    // read it, and the next thread's gather reads these slots (measured: with the store
+    // every step, the detection of the three chunks before the threads' boundary took
+    // 3 x the others' time when the two CPUs sit far apart, core_to_core)
+    const std::uint32_t kept = slot[k] & (0u - std::uint32_t(t));
+    if (kept != slot[k]) slot[k] = kept;
   }
   return w - k0;
 }
