@@ -99,6 +99,7 @@ run_liggghts() {
 # the cost of a cache line between CPUs 0 and 1 (build/bin/core_to_core), before and after
 # the pairs: what the second thread's gain depends on, and on a VM it changes
 c2c=$(dirname "$grainlab")/core_to_core
+[ -x "$c2c" ] || c2c=$root/build/bin/core_to_core
 core_to_core() { if [ -x "$c2c" ] && [ "$(nproc)" -ge 2 ]; then "$c2c" || true; fi; }
 core_to_core
 echo "scene $scene ($exp against $lin), $particles particles x $steps steps,"
