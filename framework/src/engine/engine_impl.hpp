@@ -87,11 +87,11 @@ struct DemEngine::Impl {
   std::size_t chunk = kMinChunk;  // set at each build, from the particle count
   // a particle's chunk: a shift, not a division (chunk is a power of two)
   std::size_t chunk_of(std::size_t a) const { return a >> std::countr_zero(chunk); }
-  static constexpr int kPart = 12;  // per-particle record for the pair loop
+  static constexpr int kPart = 8;  // per-particle record for the contact pass (v, m, w: 64 B)
   static constexpr int kLoad = 6;   // per-pair record of the load on j
   // (scratch: written in the pass before it is read; see scratch_vector.hpp)
-  detail::ScratchVector<double> xr;  // x, y, z, r per particle (the detection test)
-  detail::ScratchVector<double> pk;  // kPart doubles per particle
+  detail::ScratchVector<double> xr;  // x, y, z, r per particle (detection, contact pass)
+  detail::ScratchVector<double> pk;  // kPart doubles per particle (positions: xr)
   detail::ScratchVector<std::uint32_t> touch_pp, touch_pw;  // touching candidates, per chunk range
   std::vector<std::uint32_t> count_pp, count_pw;  // per chunk, then its first contact
   detail::ScratchVector<std::uint32_t> src_pp, src_pw;  // per contact: 1 + its last-step place

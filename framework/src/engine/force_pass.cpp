@@ -37,17 +37,18 @@ namespace grainlab {
 
 namespace {
 
-// Packs what the pair loops read of each particle: xr (x, y, z, r) for detection, and a
-// record of kPart doubles (x, y, z, r, v, m, w) so a partner costs 1-2 cache lines.
+// Packs what the pair loops read of each particle: xr (x, y, z, r), which the detection
+// reads and the contact pass reads again, and a record of kPart doubles (v, m, w) for the
+// contact pass. (A record that repeated x, y, z and r made a partner cost the contact pass
+// 96 bytes more than the detection had brought in: measured, 1.4-1.6 % of the loop.)
 void pack_particles(const Particles& P, double* __restrict xr, double* __restrict pk, int kPart,
                     std::size_t a0, std::size_t a1) {
   for (std::size_t a = a0; a < a1; ++a) {
-    double* q = pk + a * kPart;
-    q[0] = P.x[a]; q[1] = P.y[a]; q[2] = P.z[a]; q[3] = P.radius[a];
-    q[4] = P.vx[a]; q[5] = P.vy[a]; q[6] = P.vz[a]; q[7] = P.mass[a];
-    q[8] = P.wx[a]; q[9] = P.wy[a]; q[10] = P.wz[a]; q[11] = 0;
     double* r = xr + 4 * a;
     r[0] = P.x[a]; r[1] = P.y[a]; r[2] = P.z[a]; r[3] = P.radius[a];
+    double* q = pk + a * kPart;
+    q[0] = P.vx[a]; q[1] = P.vy[a]; q[2] = P.vz[a]; q[3] = P.mass[a];
+    q[4] = P.wx[a]; q[5] = P.wy[a]; q[6] = P.wz[a]; q[7] = 0;
   }
 }
 
@@ -322,6 +323,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
       const std::uint32_t w0 = count_pw[c], w1 = count_pw[c + 1];
       double worst = 0;
       {  // particle pairs
+        const double* __restrict X = xr.data();
         const double* __restrict K = pk.data();
         const std::uint32_t* __restrict CI = pp_cand.i.data();
         const std::uint32_t* __restrict CJ = pp_cand.j.data();
@@ -340,10 +342,12 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
                *__restrict MZ = pp.mz, *__restrict KN = pp.kn;
         for (std::uint32_t q = q0; q < q1; ++q) {
           const std::uint32_t k = T[q], a = CI[k], b = CJ[k];
+          const double* XA = X + 4 * std::size_t(a);
+          const double* XB = X + 4 * std::size_t(b);
           const double* A = K + std::size_t(a) * kPart;
           const double* B = K + std::size_t(b) * kPart;
-          const double ex = A[0] - B[0], ey = A[1] - B[1], ez = A[2] - B[2];
-          const double ra = A[3], rb = B[3], sum = ra + rb;
+          const double ex = XA[0] - XB[0], ey = XA[1] - XB[1], ez = XA[2] - XB[2];
+          const double ra = XA[3], rb = XB[3], sum = ra + rb;
           const double r = std::sqrt(ex * ex + ey * ey + ez * ez), inv = 1.0 / r;
           const double nx = ex * inv, ny = ey * inv, nz = ez * inv;
           const double ov = sum - r;
@@ -352,17 +356,17 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
           OV[q] = ov;
           NX[q] = nx; NY[q] = ny; NZ[q] = nz;
           RE[q] = ra * rb / sum;
-          ME[q] = A[7] * B[7] / (A[7] + B[7]);
+          ME[q] = A[3] * B[3] / (A[3] + B[3]);
           // v_c = v_a - v_b - (R_a w_a + R_b w_b) x n
-          const double cx = ra * A[8] + rb * B[8];
-          const double cy = ra * A[9] + rb * B[9];
-          const double cz = ra * A[10] + rb * B[10];
-          VX[q] = A[4] - B[4] - (cy * nz - cz * ny);
-          VY[q] = A[5] - B[5] - (cz * nx - cx * nz);
-          VZ[q] = A[6] - B[6] - (cx * ny - cy * nx);
-          WX[q] = A[8] - B[8];
-          WY[q] = A[9] - B[9];
-          WZ[q] = A[10] - B[10];
+          const double cx = ra * A[4] + rb * B[4];
+          const double cy = ra * A[5] + rb * B[5];
+          const double cz = ra * A[6] + rb * B[6];
+          VX[q] = A[0] - B[0] - (cy * nz - cz * ny);
+          VY[q] = A[1] - B[1] - (cz * nx - cx * nz);
+          VZ[q] = A[2] - B[2] - (cx * ny - cy * nx);
+          WX[q] = A[4] - B[4];
+          WY[q] = A[5] - B[5];
+          WZ[q] = A[6] - B[6];
           FN[q] = FTX[q] = FTY[q] = FTZ[q] = MX[q] = MY[q] = MZ[q] = KN[q] = 0;  // outputs
           SRC[q] = slot[k];  // where its history was (0: a new contact)
           slot[k] = q + 1;
@@ -440,7 +444,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
           for (std::size_t a = a0; a < a1; ++a) { FX[a] += EX[a]; FY[a] += EY[a]; FZ[a] += EZ[a]; }
         if (MX)
           for (std::size_t a = a0; a < a1; ++a) { TX[a] += MX[a]; TY[a] += MY[a]; TZ[a] += MZ[a]; }
-        const double* __restrict R = pk.data();
+        const double* __restrict R = xr.data();
         double* __restrict L = loads.data();
         // the loads on partners in this chunk, summed here in pair order (row a1 - a0:
         // the partners in later chunks, whose loads go through the records instead)
@@ -455,8 +459,8 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
           const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
           const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
           const std::uint32_t a = pp.i[q], b = pp.j[q];
-          const double ri = R[std::size_t(a) * kPart + 3];
-          const double rj = R[std::size_t(b) * kPart + 3];
+          const double ri = R[4 * std::size_t(a) + 3];
+          const double rj = R[4 * std::size_t(b) + 3];
           const double tix = -ri * cx + pp.mx[q], tiy = -ri * cy + pp.my[q], tiz = -ri * cz + pp.mz[q];
           const double tjx = -rj * cx - pp.mx[q], tjy = -rj * cy - pp.my[q], tjz = -rj * cz - pp.mz[q];
           // the row's particle (the lower index, this chunk's) takes its load here; the
