@@ -7,8 +7,8 @@
 // FMA (-ffp-contract=off), and what the loops use (+, -, *, /, sqrt, selects) is rounded
 // the same in every lane of every width. Kernels.EveryVectorLevelGivesTheSameBits
 // (tests/contact/test_kernels.cpp), CellSearch.EveryLevelListsTheDefinitionsPartnersInOrder
-// (tests/engine/test_cell_search.cpp) and Engine.ResultsDoNotDependOnTheVectorLevel
-// (tests/engine/test_engine.cpp) check it.
+// (tests/engine/test_cell_search.cpp), the PairDetect tests (tests/engine/test_pair_detect.cpp)
+// and Engine.ResultsDoNotDependOnTheVectorLevel (tests/engine/test_engine.cpp) check it.
 
 namespace grainlab {
 

@@ -1,8 +1,9 @@
 // The force pass of one step, in fixed chunks of particles (see engine_impl.hpp):
 //   pack     each thread writes its particles' records (what the pair loops read)
-//   detect   every Verlet candidate is tested (squared distance against (r_i + r_j)^2);
-//            the touching ones are listed, per chunk; sums over the threads' ranges, in
-//            thread order, give each chunk its first place in the step's compact contact set
+//   detect   every Verlet candidate is tested (squared distance against (r_i + r_j)^2,
+//            pair_detect.hpp); the touching ones are listed, per chunk; sums over the
+//            threads' ranges, in thread order, give each chunk its first place in the
+//            step's compact contact set
 //   contact  per chunk: the touching pairs' geometry and carried history are written into
 //            the contact set, the contact models run on the chunk's slice (one call per
 //            model per chunk), and each pair's load on its row's particle (the lower
@@ -50,30 +51,6 @@ void pack_particles(const Particles& P, double* __restrict xr, double* __restric
     q[0] = P.vx[a]; q[1] = P.vy[a]; q[2] = P.vz[a]; q[3] = P.mass[a];
     q[4] = P.wx[a]; q[5] = P.wy[a]; q[6] = P.wz[a]; q[7] = 0;
   }
-}
-
-// Lists candidates [k0, k1) that touch into T (from T[k0] on); returns how many. A pair
-// that separates loses its history (slot 0). No branch depends on the test.
-std::uint32_t detect_pairs(std::uint32_t k0, std::uint32_t k1, const double* __restrict X,
-                           const std::uint32_t* __restrict CI, const std::uint32_t* __restrict CJ,
-                           std::uint32_t* __restrict slot, std::uint32_t* __restrict T) {
-  std::uint32_t w = k0;
-  for (std::uint32_t k = k0; k < k1; ++k) {
-    const double* A = X + 4 * std::size_t(CI[k]);
-    const double* B = X + 4 * std::size_t(CJ[k]);
-    const double ex = A[0] - B[0], ey = A[1] - B[1], ez = A[2] - B[2], sum = A[3] + B[3];
-    const bool t = ex * ex + ey * ey + ez * ez < sum * sum;
-    T[w] = k;  // branch-free: written always, kept only if touching
-    w += t;
-    // a pair that separates loses its history. Stored only then (rare, so the branch is
-    // predicted): a store of the same value would still take the line from a thread that
-    // read it, and the next thread's gather reads these slots (measured: with the store
-    // every step, the detection of the three chunks before the threads' boundary took
-    // 3 x the others' time when the two CPUs sit far apart, core_to_core)
-    const std::uint32_t kept = slot[k] & (0u - std::uint32_t(t));
-    if (kept != slot[k]) slot[k] = kept;
-  }
-  return w - k0;
 }
 
 std::uint32_t detect_walls(std::uint32_t k0, std::uint32_t k1, const double* __restrict X,
