@@ -299,55 +299,14 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
       const std::uint32_t q0 = count_pp[c], q1 = count_pp[c + 1];
       const std::uint32_t w0 = count_pw[c], w1 = count_pw[c + 1];
       double worst = 0;
-      {  // particle pairs
-        const double* __restrict X = xr.data();
-        const double* __restrict K = pk.data();
-        const std::uint32_t* __restrict CI = pp_cand.i.data();
-        const std::uint32_t* __restrict CJ = pp_cand.j.data();
-        const std::uint16_t* __restrict PT = pp_cand.pair_type.data();
-        std::uint32_t* __restrict slot = pp_cand.slot.data();
-        const std::uint32_t* __restrict T = touch_pp.data() + pst[a0] - q0;  // by q
-        std::uint32_t* __restrict SRC = src_pp.data();
-        std::uint32_t *__restrict I = pp.i, *__restrict JJ = pp.j;
-        std::uint16_t* __restrict TY = pp.pair_type;
-        double *__restrict OV = pp.overlap, *__restrict NX = pp.nx, *__restrict NY = pp.ny,
-               *__restrict NZ = pp.nz, *__restrict RE = pp.reff, *__restrict ME = pp.meff,
-               *__restrict VX = pp.vx, *__restrict VY = pp.vy, *__restrict VZ = pp.vz,
-               *__restrict WX = pp.wrx, *__restrict WY = pp.wry, *__restrict WZ = pp.wrz;
-        double *__restrict FN = pp.fn, *__restrict FTX = pp.ftx, *__restrict FTY = pp.fty,
-               *__restrict FTZ = pp.ftz, *__restrict MX = pp.mx, *__restrict MY = pp.my,
-               *__restrict MZ = pp.mz, *__restrict KN = pp.kn;
-        for (std::uint32_t q = q0; q < q1; ++q) {
-          const std::uint32_t k = T[q], a = CI[k], b = CJ[k];
-          const double* XA = X + 4 * std::size_t(a);
-          const double* XB = X + 4 * std::size_t(b);
-          const double* A = K + std::size_t(a) * kPart;
-          const double* B = K + std::size_t(b) * kPart;
-          const double ex = XA[0] - XB[0], ey = XA[1] - XB[1], ez = XA[2] - XB[2];
-          const double ra = XA[3], rb = XB[3], sum = ra + rb;
-          const double r = std::sqrt(ex * ex + ey * ey + ez * ez), inv = 1.0 / r;
-          const double nx = ex * inv, ny = ey * inv, nz = ez * inv;
-          const double ov = sum - r;
-          worst = std::max(worst, ov / std::min(ra, rb));
-          I[q] = a; JJ[q] = b; TY[q] = PT[k];
-          OV[q] = ov;
-          NX[q] = nx; NY[q] = ny; NZ[q] = nz;
-          RE[q] = ra * rb / sum;
-          ME[q] = A[3] * B[3] / (A[3] + B[3]);
-          // v_c = v_a - v_b - (R_a w_a + R_b w_b) x n
-          const double cx = ra * A[4] + rb * B[4];
-          const double cy = ra * A[5] + rb * B[5];
-          const double cz = ra * A[6] + rb * B[6];
-          VX[q] = A[0] - B[0] - (cy * nz - cz * ny);
-          VY[q] = A[1] - B[1] - (cz * nx - cx * nz);
-          VZ[q] = A[2] - B[2] - (cx * ny - cy * nx);
-          WX[q] = A[4] - B[4];
-          WY[q] = A[5] - B[5];
-          WZ[q] = A[6] - B[6];
-          FN[q] = FTX[q] = FTY[q] = FTZ[q] = MX[q] = MY[q] = MZ[q] = KN[q] = 0;  // outputs
-          SRC[q] = slot[k];  // where its history was (0: a new contact)
-          slot[k] = q + 1;
-        }
+      {  // particle pairs (pair_geometry.hpp)
+        static_assert(kPart == 8, "pair_geometry reads 8 doubles a particle");
+        const detail::PairSources in{xr.data(),         pk.data(),
+                                     pp_cand.i.data(),  pp_cand.j.data(),
+                                     pp_cand.pair_type.data(), pp_cand.slot.data(),
+                                     touch_pp.data() + pst[a0] - q0,  // by q
+                                     src_pp.data()};
+        worst = pair_geometry(in, pp, q0, q1);
       }
       {  // particle-wall pairs
         const std::uint32_t* __restrict CI = pw_cand.i.data();
