@@ -4,6 +4,7 @@
 //   force_pass.cpp      per step: contact detection, models, force gather
 //   pair_detect.cpp     the contact test's inner loop at each vector level
 //   pair_geometry.cpp   the contacts' geometry at each vector level
+//   particle_records.cpp  the records those read, packed at each vector level
 //   cell_search.cpp     the neighbour search's inner loop at each vector level
 //   dem_engine.cpp      integration, health checks, checkpoints, the public API
 #include <atomic>
@@ -19,6 +20,7 @@
 #include "contact_set.hpp"
 #include "pair_detect.hpp"
 #include "pair_geometry.hpp"
+#include "particle_records.hpp"
 #include "scratch_vector.hpp"
 #include "work_split.hpp"
 #include "grainlab/dem_engine.hpp"
@@ -62,6 +64,7 @@ struct DemEngine::Impl {
   detail::RunSearch run_search;   // the search's inner loop at this CPU's vector level
   detail::DetectPairs detect_pairs;  // the force pass's contact test, likewise
   detail::PairGeometry pair_geometry;  // and its contacts' geometry
+  detail::PackParticles pack_particles;  // and the particle records they read
   std::vector<double> cell_cols;  // the build's x, y, z, r columns in cell order
   std::vector<std::uint32_t> cell_top;  // the build's highest particle index per cell
   std::vector<double> x0, y0, z0;  // positions at the last build
@@ -122,7 +125,8 @@ struct DemEngine::Impl {
         opt(o),
         run_search(detail::run_search_for(simd_level())),
         detect_pairs(detail::detect_pairs_for(simd_level())),
-        pair_geometry(detail::pair_geometry_for(simd_level())) {}
+        pair_geometry(detail::pair_geometry_for(simd_level())),
+        pack_particles(detail::pack_particles_for(simd_level())) {}
 
   // neighbour_list.cpp
   void build();

@@ -38,21 +38,6 @@ namespace grainlab {
 
 namespace {
 
-// Packs what the pair loops read of each particle: xr (x, y, z, r), which the detection
-// reads and the contact pass reads again, and a record of kPart doubles (v, m, w) for the
-// contact pass. (A record that repeated x, y, z and r made a partner cost the contact pass
-// 96 bytes more than the detection had brought in: measured, 1.4-1.6 % of the loop.)
-void pack_particles(const Particles& P, double* __restrict xr, double* __restrict pk, int kPart,
-                    std::size_t a0, std::size_t a1) {
-  for (std::size_t a = a0; a < a1; ++a) {
-    double* r = xr + 4 * a;
-    r[0] = P.x[a]; r[1] = P.y[a]; r[2] = P.z[a]; r[3] = P.radius[a];
-    double* q = pk + a * kPart;
-    q[0] = P.vx[a]; q[1] = P.vy[a]; q[2] = P.vz[a]; q[3] = P.mass[a];
-    q[4] = P.wx[a]; q[5] = P.wy[a]; q[6] = P.wz[a]; q[7] = 0;
-  }
-}
-
 std::uint32_t detect_walls(std::uint32_t k0, std::uint32_t k1, const double* __restrict X,
                            const std::uint32_t* __restrict CI, const std::uint32_t* __restrict CJ,
                            const std::vector<Wall>& W, std::uint32_t* __restrict slot,
@@ -248,7 +233,8 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     };
     {
       const auto [a0, a1] = particles_of(tid, nt);
-      pack_particles(P, xr.data(), pk.data(), kPart, a0, a1);
+      static_assert(kPart == 8, "particle_records.hpp packs 8 doubles a particle");
+      pack_particles(P, xr.data(), pk.data(), a0, a1);
     }
     hand_over[tid].packed.store(pass, std::memory_order_release);
 
