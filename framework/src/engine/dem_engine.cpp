@@ -42,7 +42,7 @@ void DemEngine::Impl::half_kick() {
 #pragma omp parallel
   {
     const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t a = a0; a < a1; ++a) detail::half_kick_one(P, a, h);
+    steps.half_kick(P, a0, a1, h);
   }
 }
 
@@ -60,12 +60,7 @@ void DemEngine::Impl::kick_and_drift() {
 #pragma omp parallel reduction(max : worst)
   {
     const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t a = a0; a < a1; ++a) {
-      detail::half_kick_one(P, a, h);
-      P.x[a] += dt * P.vx[a]; P.y[a] += dt * P.vy[a]; P.z[a] += dt * P.vz[a];
-      const double ex = P.x[a] - x0[a], ey = P.y[a] - y0[a], ez = P.z[a] - z0[a];
-      worst = std::max(worst, ex * ex + ey * ey + ez * ez);
-    }
+    worst = std::max(worst, steps.kick_drift(P, x0.data(), y0.data(), z0.data(), a0, a1, dt, h));
   }
   max_disp = std::sqrt(worst);
   for (auto& w : s.walls.list) w.advance(dt);

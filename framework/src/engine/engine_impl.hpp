@@ -5,6 +5,7 @@
 //   pair_detect.cpp     the contact test's inner loop at each vector level
 //   pair_geometry.cpp   the contacts' geometry at each vector level
 //   particle_records.cpp  the records those read, packed at each vector level
+//   particle_steps.cpp  the kick, the drift and the finiteness test at each vector level
 //   cell_search.cpp     the neighbour search's inner loop at each vector level
 //   dem_engine.cpp      integration, health checks, checkpoints, the public API
 #include <atomic>
@@ -21,6 +22,7 @@
 #include "pair_detect.hpp"
 #include "pair_geometry.hpp"
 #include "particle_records.hpp"
+#include "particle_steps.hpp"
 #include "scratch_vector.hpp"
 #include "work_split.hpp"
 #include "grainlab/dem_engine.hpp"
@@ -65,6 +67,7 @@ struct DemEngine::Impl {
   detail::DetectPairs detect_pairs;  // the force pass's contact test, likewise
   detail::PairGeometry pair_geometry;  // and its contacts' geometry
   detail::PackParticles pack_particles;  // and the particle records they read
+  detail::ParticleSteps steps;  // the per-particle loops (kick, drift, the finiteness test)
   std::vector<double> cell_cols;  // the build's x, y, z, r columns in cell order
   std::vector<std::uint32_t> cell_top;  // the build's highest particle index per cell
   std::vector<double> x0, y0, z0;  // positions at the last build
@@ -126,7 +129,8 @@ struct DemEngine::Impl {
         run_search(detail::run_search_for(simd_level())),
         detect_pairs(detail::detect_pairs_for(simd_level())),
         pair_geometry(detail::pair_geometry_for(simd_level())),
-        pack_particles(detail::pack_particles_for(simd_level())) {}
+        pack_particles(detail::pack_particles_for(simd_level())),
+        steps(detail::particle_steps_for(simd_level())) {}
 
   // neighbour_list.cpp
   void build();
@@ -166,14 +170,6 @@ struct DemEngine::Impl {
 };
 
 namespace detail {
-// v += dt/2 a for particle a: the one expression of the half kick (half_kick, the first
-// half of kick_and_drift, the fused force pass), so all give the same bits.
-inline void half_kick_one(Particles& P, std::size_t a, double h) {
-  const double im = h * P.inv_mass[a], ii = h * P.inv_inertia[a];
-  P.vx[a] += im * P.fx[a]; P.vy[a] += im * P.fy[a]; P.vz[a] += im * P.fz[a];
-  P.wx[a] += ii * P.tx[a]; P.wy[a] += ii * P.ty[a]; P.wz[a] += ii * P.tz[a];
-}
-
 // The kinetic energy (translational + rotational) of particles [a0, a1), summed in index
 // order: the one expression of DemEngine::kinetic_energy's blocks and the fused force
 // pass's chunks, so both give the same bits.
@@ -194,8 +190,7 @@ inline bool non_finite(const Particles& P, std::size_t a) {
 
 inline int DemEngine::Impl::unhealthy(std::size_t a0, std::size_t a1) const {
   const Particles& P = s.particles;
-  int bad = 0;
-  for (std::size_t a = a0; a < a1; ++a) bad |= int(detail::non_finite(P, a));
+  int bad = steps.non_finite(P, a0, a1);
   const double margin = escape_margin();
   for (std::uint32_t k = pw_cand.start[a0]; k < pw_cand.start[a1]; ++k) {
     const std::uint32_t a = pw_cand.i[k];

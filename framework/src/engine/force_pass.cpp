@@ -187,7 +187,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
       TZ[a] += -ra * (nx * fty - ny * ftx) + pw.mz[q];
     }
     if (kick) {  // the chunk's loads are complete: the final half kick, as half_kick() does it
-      for (std::size_t a = a0; a < a1; ++a) detail::half_kick_one(P, a, h);
+      steps.half_kick(P, a0, a1, h);
       // and its kinetic energy while its velocities are in cache (a pass of its own over
       // the particles was 2-3 % of a bench step)
       chunk_energy[c] = detail::kinetic_energy_of(P, a0, a1);
