@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../../framework/src/engine/cell_search.hpp"
+#include "simd_levels.hpp"
 
 namespace grainlab {
 namespace {
@@ -43,12 +44,7 @@ std::vector<std::uint32_t> searched(detail::RunSearch f, const CellRun& run, dou
   return out;
 }
 
-std::vector<SimdLevel> levels() {
-  std::vector<SimdLevel> l{SimdLevel::baseline};
-  if (simd_level_supported() >= SimdLevel::avx2) l.push_back(SimdLevel::avx2);
-  if (simd_level_supported() >= SimdLevel::avx512) l.push_back(SimdLevel::avx512);
-  return l;
-}
+std::vector<SimdLevel> levels() { return testing::supported_levels(); }
 
 TEST(CellSearch, EveryLevelListsTheDefinitionsPartnersInOrder) {
   // Random runs of every length from 0 to 40 (tails of every width), indices in random

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../../framework/src/engine/pair_detect.hpp"
+#include "simd_levels.hpp"
 
 namespace grainlab {
 namespace {
@@ -58,12 +59,7 @@ Listed detected(detail::DetectPairs f, const Scene& s, std::uint32_t k0, std::ui
   return out;
 }
 
-std::vector<SimdLevel> levels() {
-  std::vector<SimdLevel> l{SimdLevel::baseline};
-  if (simd_level_supported() >= SimdLevel::avx2) l.push_back(SimdLevel::avx2);
-  if (simd_level_supported() >= SimdLevel::avx512) l.push_back(SimdLevel::avx512);
-  return l;
-}
+std::vector<SimdLevel> levels() { return testing::supported_levels(); }
 
 TEST(PairDetect, EveryLevelListsTheTouchingPairsAndClearsTheSeparated) {
   // 80 particles in a small box (about a fifth of the candidates touch), windows of every

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../../framework/src/engine/pair_geometry.hpp"
+#include "simd_levels.hpp"
 
 namespace grainlab {
 namespace {
@@ -73,12 +74,7 @@ double define(const Scene& in, std::vector<std::uint32_t>& slot, std::vector<std
   return (sum - r) / std::min(ra, rb);
 }
 
-std::vector<SimdLevel> levels() {
-  std::vector<SimdLevel> l{SimdLevel::baseline};
-  if (simd_level_supported() >= SimdLevel::avx2) l.push_back(SimdLevel::avx2);
-  if (simd_level_supported() >= SimdLevel::avx512) l.push_back(SimdLevel::avx512);
-  return l;
-}
+std::vector<SimdLevel> levels() { return testing::supported_levels(); }
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 

@@ -13,16 +13,12 @@
 #include <vector>
 
 #include "../../framework/src/engine/particle_steps.hpp"
+#include "simd_levels.hpp"
 
 namespace grainlab {
 namespace {
 
-std::vector<SimdLevel> levels() {
-  std::vector<SimdLevel> l{SimdLevel::baseline};
-  if (simd_level_supported() >= SimdLevel::avx2) l.push_back(SimdLevel::avx2);
-  if (simd_level_supported() >= SimdLevel::avx512) l.push_back(SimdLevel::avx512);
-  return l;
-}
+std::vector<SimdLevel> levels() { return testing::supported_levels(); }
 
 Particles random_particles(std::size_t n, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1, 1), pos(0.5, 1.5);

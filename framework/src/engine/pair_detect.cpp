@@ -71,6 +71,31 @@ alignas(16) constexpr auto kPack = [] {
   return p;
 }();
 
+// The verdicts on candidates k..k+3 as four bits (bit l: candidate k + l touches).
+GRAINLAB_TARGET_AVX2 inline unsigned touching4(const double* __restrict X,
+                                               const std::uint32_t* __restrict CI,
+                                               const std::uint32_t* __restrict CJ, std::uint32_t k) {
+  const __m256d s0 = squared(X, CI[k], CJ[k]), s1 = squared(X, CI[k + 1], CJ[k + 1]);
+  const __m256d s2 = squared(X, CI[k + 2], CJ[k + 2]), s3 = squared(X, CI[k + 3], CJ[k + 3]);
+  const __m256d t0 = _mm256_unpacklo_pd(s0, s1), t1 = _mm256_unpackhi_pd(s0, s1);
+  const __m256d t2 = _mm256_unpacklo_pd(s2, s3), t3 = _mm256_unpackhi_pd(s2, s3);
+  const __m256d x2 = _mm256_permute2f128_pd(t0, t2, 0x20), y2 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  const __m256d z2 = _mm256_permute2f128_pd(t0, t2, 0x31), r2 = _mm256_permute2f128_pd(t1, t3, 0x31);
+  const __m256d d2 = _mm256_add_pd(_mm256_add_pd(x2, y2), z2);
+  return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(d2, r2, _CMP_LT_OQ)));
+}
+
+// Clears the slots of candidates k..k+3 that held a contact and no longer touch (t: the
+// verdicts); compared four at a time, cleared one by one (rare).
+GRAINLAB_TARGET_AVX2 inline void clear_separated(std::uint32_t* __restrict slot, std::uint32_t k,
+                                                 unsigned t) {
+  const __m128i old = _mm_loadu_si128(reinterpret_cast<const __m128i*>(slot + k));
+  const unsigned empty = unsigned(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(old, _mm_setzero_si128()))));
+  if (const unsigned separated = 0xfu & ~empty & ~t)
+    for (int l = 0; l < 4; ++l)
+      if (separated >> l & 1) slot[k + l] = 0;
+}
+
 GRAINLAB_TARGET_AVX2 std::uint32_t detect_avx2(std::uint32_t k0, std::uint32_t k1,
                                                const double* __restrict X,
                                                const std::uint32_t* __restrict CI,
@@ -80,30 +105,18 @@ GRAINLAB_TARGET_AVX2 std::uint32_t detect_avx2(std::uint32_t k0, std::uint32_t k
   std::uint32_t w = k0, k = k0;
   const __m128i lanes = _mm_setr_epi32(0, 1, 2, 3);
   for (; k + 4 <= k1; k += 4) {
-    const __m256d s0 = squared(X, CI[k], CJ[k]), s1 = squared(X, CI[k + 1], CJ[k + 1]);
-    const __m256d s2 = squared(X, CI[k + 2], CJ[k + 2]), s3 = squared(X, CI[k + 3], CJ[k + 3]);
-    const __m256d t0 = _mm256_unpacklo_pd(s0, s1), t1 = _mm256_unpackhi_pd(s0, s1);
-    const __m256d t2 = _mm256_unpacklo_pd(s2, s3), t3 = _mm256_unpackhi_pd(s2, s3);
-    const __m256d x2 = _mm256_permute2f128_pd(t0, t2, 0x20), y2 = _mm256_permute2f128_pd(t1, t3, 0x20);
-    const __m256d z2 = _mm256_permute2f128_pd(t0, t2, 0x31), r2 = _mm256_permute2f128_pd(t1, t3, 0x31);
-    const __m256d d2 = _mm256_add_pd(_mm256_add_pd(x2, y2), z2);
-    const unsigned t = unsigned(_mm256_movemask_pd(_mm256_cmp_pd(d2, r2, _CMP_LT_OQ)));
+    const unsigned t = touching4(X, CI, CJ, k);
     const __m128i ks = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), lanes);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(T + w),
-                     _mm_shuffle_epi8(ks, _mm_load_si128(reinterpret_cast<const __m128i*>(kPack[t].data()))));
+    const __m128i pack = _mm_load_si128(reinterpret_cast<const __m128i*>(kPack[t].data()));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(T + w), _mm_shuffle_epi8(ks, pack));
     w += static_cast<std::uint32_t>(__builtin_popcount(t));
-    const __m128i old = _mm_loadu_si128(reinterpret_cast<const __m128i*>(slot + k));
-    const unsigned held = 0xfu & ~unsigned(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(old, _mm_setzero_si128()))));
-    if (const unsigned separated = held & ~t)
-      for (int l = 0; l < 4; ++l)
-        if (separated >> l & 1) slot[k + l] = 0;
+    clear_separated(slot, k, t);
   }
   for (; k < k1; ++k) w = keep(k, touches(X, CI[k], CJ[k]), w, slot, T);
   return w - k0;
 }
 
-// As detect_avx2, with the touching candidates packed by vpcompressd and the verdict a
-// mask register.
+// As detect_avx2, with the touching candidates packed by vpcompressd.
 GRAINLAB_TARGET_AVX512 std::uint32_t detect_avx512(std::uint32_t k0, std::uint32_t k1,
                                                    const double* __restrict X,
                                                    const std::uint32_t* __restrict CI,
@@ -113,22 +126,11 @@ GRAINLAB_TARGET_AVX512 std::uint32_t detect_avx512(std::uint32_t k0, std::uint32
   std::uint32_t w = k0, k = k0;
   const __m128i lanes = _mm_setr_epi32(0, 1, 2, 3);
   for (; k + 4 <= k1; k += 4) {
-    const __m256d s0 = squared(X, CI[k], CJ[k]), s1 = squared(X, CI[k + 1], CJ[k + 1]);
-    const __m256d s2 = squared(X, CI[k + 2], CJ[k + 2]), s3 = squared(X, CI[k + 3], CJ[k + 3]);
-    const __m256d t0 = _mm256_unpacklo_pd(s0, s1), t1 = _mm256_unpackhi_pd(s0, s1);
-    const __m256d t2 = _mm256_unpacklo_pd(s2, s3), t3 = _mm256_unpackhi_pd(s2, s3);
-    const __m256d x2 = _mm256_permute2f128_pd(t0, t2, 0x20), y2 = _mm256_permute2f128_pd(t1, t3, 0x20);
-    const __m256d z2 = _mm256_permute2f128_pd(t0, t2, 0x31), r2 = _mm256_permute2f128_pd(t1, t3, 0x31);
-    const __m256d d2 = _mm256_add_pd(_mm256_add_pd(x2, y2), z2);
-    const __mmask8 t = _mm256_cmp_pd_mask(d2, r2, _CMP_LT_OQ);
+    const unsigned t = touching4(X, CI, CJ, k);
     const __m128i ks = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), lanes);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(T + w), _mm_maskz_compress_epi32(t, ks));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(T + w), _mm_maskz_compress_epi32(__mmask8(t), ks));
     w += static_cast<std::uint32_t>(__builtin_popcount(t));
-    const __m128i old = _mm_loadu_si128(reinterpret_cast<const __m128i*>(slot + k));
-    const __mmask8 separated = _mm_mask_cmpneq_epu32_mask(__mmask8(~t & 0xf), old, _mm_setzero_si128());
-    if (separated)
-      for (int l = 0; l < 4; ++l)
-        if (separated >> l & 1) slot[k + l] = 0;
+    clear_separated(slot, k, t);
   }
   for (; k < k1; ++k) w = keep(k, touches(X, CI[k], CJ[k]), w, slot, T);
   return w - k0;
