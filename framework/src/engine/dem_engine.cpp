@@ -184,7 +184,7 @@ void DemEngine::check_health(bool scanned) const {
   }
   if (trouble) {
     for (std::size_t a = 0; a < n; ++a)
-      if (detail::non_finite(P, a))
+      if (m.steps.non_finite(P, a, a + 1))  // the scan's own test, one particle
         throw RunError("numerical blow-up: non-finite state for " + where(a) +
                        "; the time step is probably above critical");
     // escape (checked before overlaps: an escaped particle also overlaps its wall hugely)

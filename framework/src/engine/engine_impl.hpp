@@ -181,11 +181,6 @@ inline double kinetic_energy_of(const Particles& P, std::size_t a0, std::size_t 
   return e;
 }
 
-// A non-finite position, velocity, force or spin of particle a (the health scan).
-inline bool non_finite(const Particles& P, std::size_t a) {
-  return !std::isfinite(P.x[a] + P.y[a] + P.z[a] + P.vx[a] + P.vy[a] + P.vz[a] + P.fx[a] +
-                        P.fy[a] + P.fz[a] + P.wx[a] + P.wy[a] + P.wz[a]);
-}
 }  // namespace detail
 
 inline int DemEngine::Impl::unhealthy(std::size_t a0, std::size_t a1) const {
