@@ -3,6 +3,8 @@
 
 #include <array>
 
+#include "transpose4.hpp"
+
 #if GRAINLAB_SIMD_DISPATCH
 #include <immintrin.h>
 #endif
@@ -75,12 +77,10 @@ alignas(16) constexpr auto kPack = [] {
 GRAINLAB_TARGET_AVX2 inline unsigned touching4(const double* __restrict X,
                                                const std::uint32_t* __restrict CI,
                                                const std::uint32_t* __restrict CJ, std::uint32_t k) {
-  const __m256d s0 = squared(X, CI[k], CJ[k]), s1 = squared(X, CI[k + 1], CJ[k + 1]);
-  const __m256d s2 = squared(X, CI[k + 2], CJ[k + 2]), s3 = squared(X, CI[k + 3], CJ[k + 3]);
-  const __m256d t0 = _mm256_unpacklo_pd(s0, s1), t1 = _mm256_unpackhi_pd(s0, s1);
-  const __m256d t2 = _mm256_unpacklo_pd(s2, s3), t3 = _mm256_unpackhi_pd(s2, s3);
-  const __m256d x2 = _mm256_permute2f128_pd(t0, t2, 0x20), y2 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  const __m256d z2 = _mm256_permute2f128_pd(t0, t2, 0x31), r2 = _mm256_permute2f128_pd(t1, t3, 0x31);
+  // rows (ex^2, ey^2, ez^2, (r_i + r_j)^2) per candidate, then columns
+  __m256d x2 = squared(X, CI[k], CJ[k]), y2 = squared(X, CI[k + 1], CJ[k + 1]);
+  __m256d z2 = squared(X, CI[k + 2], CJ[k + 2]), r2 = squared(X, CI[k + 3], CJ[k + 3]);
+  transpose4(x2, y2, z2, r2);
   const __m256d d2 = _mm256_add_pd(_mm256_add_pd(x2, y2), z2);
   return unsigned(_mm256_movemask_pd(_mm256_cmp_pd(d2, r2, _CMP_LT_OQ)));
 }

@@ -1,6 +1,8 @@
 // The force pass's contact geometry at each vector level (pair_geometry.hpp).
 #include "pair_geometry.hpp"
 
+#include "transpose4.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -53,16 +55,6 @@ double geometry_scalar(const PairSources& in, ContactSet& s, std::uint32_t q0, s
 }
 
 #if GRAINLAB_SIMD_DISPATCH
-// rows r0..r3 (4 doubles each) to columns
-GRAINLAB_TARGET_AVX2 inline void transpose(__m256d& r0, __m256d& r1, __m256d& r2, __m256d& r3) {
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
-}
-
 // 4 doubles at p + stride * id[l] for lanes l, as columns c0..c3
 GRAINLAB_TARGET_AVX2 inline void columns(const double* p, std::size_t stride, const std::uint32_t* id,
                                          __m256d& c0, __m256d& c1, __m256d& c2, __m256d& c3) {
@@ -70,7 +62,7 @@ GRAINLAB_TARGET_AVX2 inline void columns(const double* p, std::size_t stride, co
   c1 = _mm256_loadu_pd(p + stride * id[1]);
   c2 = _mm256_loadu_pd(p + stride * id[2]);
   c3 = _mm256_loadu_pd(p + stride * id[3]);
-  transpose(c0, c1, c2, c3);
+  transpose4(c0, c1, c2, c3);
 }
 
 // Four contacts at a time: each particle's x, y, z, r and its v, m and w are two 256-bit

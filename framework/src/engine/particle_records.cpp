@@ -1,6 +1,8 @@
 // The force pass's particle records at each vector level (particle_records.hpp).
 #include "particle_records.hpp"
 
+#include "transpose4.hpp"
+
 #if GRAINLAB_SIMD_DISPATCH
 #include <immintrin.h>
 #endif
@@ -26,12 +28,11 @@ void pack_scalar(const Particles& P, double* xr, double* pk, std::size_t a0, std
 // stored at out + stride * l
 GRAINLAB_TARGET_AVX2 inline void rows(__m256d r0, __m256d r1, __m256d r2, __m256d r3, double* out,
                                       std::size_t stride) {
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  _mm256_storeu_pd(out, _mm256_permute2f128_pd(t0, t2, 0x20));
-  _mm256_storeu_pd(out + stride, _mm256_permute2f128_pd(t1, t3, 0x20));
-  _mm256_storeu_pd(out + 2 * stride, _mm256_permute2f128_pd(t0, t2, 0x31));
-  _mm256_storeu_pd(out + 3 * stride, _mm256_permute2f128_pd(t1, t3, 0x31));
+  transpose4(r0, r1, r2, r3);
+  _mm256_storeu_pd(out, r0);
+  _mm256_storeu_pd(out + stride, r1);
+  _mm256_storeu_pd(out + 2 * stride, r2);
+  _mm256_storeu_pd(out + 3 * stride, r3);
 }
 
 GRAINLAB_TARGET_AVX2 inline __m256d at(const std::vector<double>& column, std::size_t a) {
