@@ -83,7 +83,10 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
   // From 16,384 particles on, the force pass works in chunks of 512 (engine_impl.hpp,
   // chunk_for), where most pairs hand their partner the load inside the chunk and the
   // rest go through records and the gather. A compressed jittered lattice of 17,576
-  // grains, 150 steps with rebuilds: 1 and 2 threads must agree bit for bit.
+  // grains, 150 steps with rebuilds: 1, 2 and 3 threads must agree bit for bit. With more
+  // than one thread the threads hand each other their boundary's records and loads
+  // through views and mailboxes (thread_views.hpp): a wrong head, a mailbox entry out of
+  // order or a load missed would change the sums.
   auto scene = [](int threads) {
     omp_set_num_threads(threads);
     auto sc = std::make_unique<SimState>();
@@ -105,8 +108,8 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
     s.dt = 2e-6;
     return sc;
   };
-  std::vector<double> end[2];
-  for (int t : {1, 2}) {
+  std::vector<double> end[3];
+  for (int t : {1, 2, 3}) {
     auto sc = scene(t);
     SimState& s = *sc;
     auto models = make_models(s, true);
@@ -118,9 +121,13 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
     EXPECT_EQ(engine->stats().chunk, 512u);
     EXPECT_GT(engine->stats().contacts, 10000u);
     EXPECT_GT(engine->stats().rebuilds, 1);
+    if (t == 1) EXPECT_EQ(engine->stats().boundary_views, 0);
+    else EXPECT_GT(engine->stats().boundary_views, 140) << t << " threads";  // of 151 passes
     end[t - 1] = state_by_id(s.particles);
   }
-  for (std::size_t k = 0; k < end[0].size(); ++k) ASSERT_EQ(end[0][k], end[1][k]) << "entry " << k;
+  for (int t : {2, 3})
+    for (std::size_t k = 0; k < end[0].size(); ++k)
+      ASSERT_EQ(end[0][k], end[t - 1][k]) << "entry " << k << ", " << t << " threads";
 }
 
 TEST(Engine, ResultsDoNotDependOnTheVectorLevel) {

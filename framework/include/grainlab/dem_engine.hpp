@@ -27,6 +27,9 @@ struct EngineStats {
   std::size_t contacts = 0;     // touching particle-particle pairs, last step
   std::size_t wall_contacts = 0;
   std::size_t chunk = 0;        // particles per chunk of the force pass (from the count)
+  // force passes whose threads handed each other their boundary through views and
+  // mailboxes (force_pass.cpp, thread_views.hpp) rather than shared arrays
+  std::int64_t boundary_views = 0;
 };
 
 class DemEngine {

@@ -24,6 +24,7 @@
 #include "particle_records.hpp"
 #include "particle_steps.hpp"
 #include "scratch_vector.hpp"
+#include "thread_views.hpp"
 #include "work_split.hpp"
 #include "grainlab/dem_engine.hpp"
 
@@ -122,6 +123,12 @@ struct DemEngine::Impl {
   std::uint64_t passes = 0;
   std::size_t hand_over_slots = 0;
   std::unique_ptr<detail::HandOver[]> hand_over;
+  // the records and loads the threads hand each other across their boundaries
+  // (thread_views.hpp; plan_views says whether this pass uses them)
+  bool views_on = false;
+  std::vector<detail::ThreadView<4, kPart>> views;        // per thread
+  std::vector<detail::LineScratch<double>> mailbox;       // per thread: the loads it receives
+  std::vector<std::uint32_t> mail_start;                  // per chunk: its first mailbox entry
 
   Impl(SimState& st, EngineOptions o)
       : s(st),
@@ -156,6 +163,7 @@ struct DemEngine::Impl {
   double escape_margin() const { return opt.escape_margin > 0 ? opt.escape_margin : 4 * rmax; }
   void bind_batches();
   void plan_hand_over(std::size_t chunks, std::size_t nt);
+  void plan_views(std::size_t chunks, std::size_t nt);
   // The particles [first, last) thread t of a team of nt integrates, packs and checks:
   // those of its chunks in the force pass, so a particle's arrays stay in one core's
   // cache (a line the other core wrote last costs a transfer: the second thread packed

@@ -123,6 +123,38 @@ void DemEngine::Impl::plan_hand_over(std::size_t chunks, std::size_t nt) {
   }
 }
 
+// The views and mailboxes of this pass (thread_views.hpp): used where every thread has
+// chunks and its rows reach no further than the next thread's range, with the hand-over;
+// else the threads share xr and pk as one thread does.
+void DemEngine::Impl::plan_views(std::size_t chunks, std::size_t nt) {
+  views_on = false;
+  const std::size_t n = s.particles.size();
+  if (nt < 2 || !handed_over || chunks < nt) return;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::size_t c_lo = split.start(t), c_hi = split.start(t + 1);
+    if (c_lo == c_hi) return;
+    std::size_t top = c_hi;  // the chunks [c_lo, top) hold what its rows read
+    for (std::size_t c = c_lo; c < c_hi; ++c) top = std::max<std::size_t>(top, reach[c] + 1);
+    if (top > (t + 1 < nt ? split.start(t + 2) : chunks)) return;
+  }
+  views.resize(nt);
+  mailbox.resize(nt);
+  mail_start.resize(chunks);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::size_t c_lo = split.start(t), c_hi = split.start(t + 1);
+    std::size_t top = c_hi;
+    for (std::size_t c = c_lo; c < c_hi; ++c) top = std::max<std::size_t>(top, reach[c] + 1);
+    views[t].place(c_lo * chunk, std::min(n, top * chunk));
+    std::size_t entries = 0;  // at most: every entry of the chunks that gather late
+    for (std::size_t c = c_lo; c < c_hi; ++c)
+      if (gather_from[c] < c_lo)
+        entries += pj_start[std::min(n, (c + 1) * chunk)] - pj_start[c * chunk];
+    mailbox[t].fit(kLoad * entries + 2);
+  }
+  views_on = true;
+  ++stats.boundary_views;
+}
+
 void DemEngine::Impl::bind_batches() {
   pp.view(s.pp, 0, pp.n);
   pw.view(s.pw, 0, pw.n);
@@ -161,7 +193,9 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
 
   // pairs a particle is partner in from earlier chunks (their records, in candidate
   // order; record 0 for those not touching), then walls: the rest of chunk c's loads
-  auto gather = [&](std::size_t c, int& trouble) {
+  // kcut: with views, for a chunk gathered after the previous thread's hand-over, the first
+  // candidate of this thread's rows (those before are in the mailbox), else 0
+  auto gather = [&](std::size_t c, int& trouble, std::size_t tid, std::uint32_t kcut) {
     const double* __restrict L = loads.data();
     const std::uint32_t* __restrict slot = pp_cand.slot.data();
     const std::uint32_t* __restrict PJ = pj_list.data();
@@ -170,11 +204,27 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
            *__restrict FZ = P.fz.data(), *__restrict TX = P.tx.data(),
            *__restrict TY = P.ty.data(), *__restrict TZ = P.tz.data();
     const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
-    for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
-      const std::uint32_t a = PO[e];
-      const double* o = L + std::size_t(slot[PJ[e]]) * kLoad;  // 0: zero record
-      FX[a] += o[0]; FY[a] += o[1]; FZ[a] += o[2];
-      TX[a] += o[3]; TY[a] += o[4]; TZ[a] += o[5];
+    if (kcut) {  // pairs whose row is the previous thread's: their loads from the mailbox
+      const double* __restrict M = mailbox[tid].data() + kLoad * std::size_t(mail_start[c]);
+      for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
+        const std::uint32_t a = PO[e], k = PJ[e];
+        const double* o;
+        if (k < kcut) {  // a branch: the slot of such a pair is not to be read
+          o = M;
+          M += kLoad;
+        } else {
+          o = L + std::size_t(slot[k]) * kLoad;
+        }
+        FX[a] += o[0]; FY[a] += o[1]; FZ[a] += o[2];
+        TX[a] += o[3]; TY[a] += o[4]; TZ[a] += o[5];
+      }
+    } else {
+      for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
+        const std::uint32_t a = PO[e];
+        const double* o = L + std::size_t(slot[PJ[e]]) * kLoad;  // 0: zero record
+        FX[a] += o[0]; FY[a] += o[1]; FZ[a] += o[2];
+        TX[a] += o[3]; TY[a] += o[4]; TZ[a] += o[5];
+      }
     }
     for (std::uint32_t q = count_pw[c]; q < count_pw[c + 1]; ++q) {
       const std::uint32_t a = pw.i[q];
@@ -195,9 +245,35 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     if (kick && scan) trouble |= unhealthy(a0, a1);  // the chunk's state for this step is final
   };
 
+  // Thread u - 1, its tail done: the loads on thread u's particles of the pairs in its rows,
+  // streamed into u's mailbox in the order u's gather adds them (chunk by chunk, then
+  // pair order), with each chunk's first entry.
+  auto post_loads = [&](std::size_t u) {
+    const double* __restrict L = loads.data();
+    const std::uint32_t* __restrict slot = pp_cand.slot.data();
+    const std::uint32_t* __restrict PJ = pj_list.data();
+    const std::size_t c_lo = split.start(u), c_hi = split.start(u + 1);
+    const std::uint32_t kcut = pst[c_lo * chunk];
+    double* __restrict M = mailbox[u].data();
+    std::uint32_t m = 0;
+    for (std::size_t c = c_lo; c < c_hi; ++c) {
+      mail_start[c] = m;
+      if (gather_from[c] >= c_lo) continue;  // no pair of u's there
+      const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
+      for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
+        const std::uint32_t k = PJ[e];
+        if (k >= kcut) continue;
+        detail::stream_copy(M + kLoad * std::size_t(m), L + std::size_t(slot[k]) * kLoad, kLoad);
+        ++m;
+      }
+    }
+    detail::stream_fence();
+  };
+
   // The plan of this pass: the threads' ranges and what each needs of the others.
   const std::size_t nt = std::size_t(omp_get_max_threads());
   plan_hand_over(chunks, nt);
+  plan_views(chunks, nt);
   pp.swap_history();  // last step's springs, by last step's order
   pw.swap_history();
   bind_batches();  // the batches' fixed fields; the spans over [0, n) after the pass
@@ -231,10 +307,22 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
       wait_for(flag, pass);
       waited += omp_get_wtime() - t0;
     };
+    // the records this thread's pairs read: its view, or the shared arrays
+    double* const XR = views_on ? views[tid].xr() : xr.data();
+    double* const PK = views_on ? views[tid].pk() : pk.data();
     {
       const auto [a0, a1] = particles_of(tid, nt);
       static_assert(kPart == 8, "particle_records.hpp packs 8 doubles a particle");
-      pack_particles(P, xr.data(), pk.data(), a0, a1);
+      pack_particles(P, XR, PK, a0, a1);
+      if (views_on && tid > 0) {  // the head the previous thread's rows reach, into its view
+        auto& U = views[tid - 1];
+        const std::size_t h1 = std::min(a1, U.v1);
+        if (h1 > a0) {
+          detail::stream_copy(U.xr() + 4 * a0, XR + 4 * a0, 4 * (h1 - a0));
+          detail::stream_copy(U.pk() + kPart * a0, PK + kPart * a0, kPart * (h1 - a0));
+        }
+        detail::stream_fence();
+      }
     }
     hand_over[tid].packed.store(pass, std::memory_order_release);
 
@@ -243,12 +331,17 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     for (std::size_t c = c_lo; c < c_hi; ++c) {
       for (; next < nt && reach[c] >= packed_below; ++next) {  // partners in later threads' chunks
         wait(hand_over[next].packed);
+        if (views_on && next == tid + 1) {  // the head the next thread streamed in: read in order
+          const std::size_t h0 = split.start(next) * chunk, h1 = views[tid].v1;
+          detail::warm_lines(XR + 4 * h0, 4 * (h1 - h0));
+          detail::warm_lines(PK + kPart * h0, kPart * (h1 - h0));
+        }
         packed_below = split.start(next + 1);
       }
       const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
-      count_pp[c + 1] = detect_pairs(pst[a0], pst[a1], xr.data(), pp_cand.i.data(),
+      count_pp[c + 1] = detect_pairs(pst[a0], pst[a1], XR, pp_cand.i.data(),
                                      pp_cand.j.data(), pp_cand.slot.data(), touch_pp.data());
-      count_pw[c + 1] = detect_walls(wst[a0], wst[a1], xr.data(), pw_cand.i.data(),
+      count_pw[c + 1] = detect_walls(wst[a0], wst[a1], XR, pw_cand.i.data(),
                                      pw_cand.j.data(), W, pw_cand.slot.data(), touch_pw.data());
     }
     // chunk c's contacts start at count[c] in the compact set: this thread's sums, after
@@ -287,7 +380,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
       double worst = 0;
       {  // particle pairs (pair_geometry.hpp)
         static_assert(kPart == 8, "pair_geometry reads 8 doubles a particle");
-        const detail::PairSources in{xr.data(),         pk.data(),
+        const detail::PairSources in{XR,                PK,
                                      pp_cand.i.data(),  pp_cand.j.data(),
                                      pp_cand.pair_type.data(), pp_cand.slot.data(),
                                      touch_pp.data() + pst[a0] - q0,  // by q
@@ -366,7 +459,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
           for (std::size_t a = a0; a < a1; ++a) { FX[a] += EX[a]; FY[a] += EY[a]; FZ[a] += EZ[a]; }
         if (MX)
           for (std::size_t a = a0; a < a1; ++a) { TX[a] += MX[a]; TY[a] += MY[a]; TZ[a] += MZ[a]; }
-        const double* __restrict R = xr.data();
+        const double* __restrict R = XR;
         double* __restrict L = loads.data();
         // the loads on partners in this chunk, summed here in pair order (row a1 - a0:
         // the partners in later chunks, whose loads go through the records instead)
@@ -408,12 +501,13 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     };
     for (std::size_t c = tail; c < c_hi; ++c) {
       contact_work(c);
-      if (gather_from[c] >= tail) gather(c, trouble);
+      if (gather_from[c] >= tail) gather(c, trouble, tid, 0);
     }
+    if (views_on && tid + 1 < nt) post_loads(tid + 1);
     if (handed_over) hand_over[tid].done.store(pass, std::memory_order_release);
     for (std::size_t c = c_lo; c < tail; ++c) {
       contact_work(c);
-      if (gather_from[c] >= c_lo) gather(c, trouble);
+      if (gather_from[c] >= c_lo) gather(c, trouble, tid, 0);
     }
     // the rest: this thread's tail chunks that need its head, and the chunks that need
     // the previous thread's tail
@@ -424,10 +518,12 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
 #pragma omp barrier
       waited += omp_get_wtime() - t0;
     }
+    // (a chunk that gathers from before c_lo takes those loads from the mailbox)
+    const std::uint32_t kcut = views_on && tid > 0 ? pst[c_lo * chunk] : 0;
     for (std::size_t c = tail; c < c_hi; ++c)
-      if (gather_from[c] < tail) gather(c, trouble);
+      if (gather_from[c] < tail) gather(c, trouble, tid, gather_from[c] < c_lo ? kcut : 0);
     for (std::size_t c = c_lo; c < tail; ++c)
-      if (gather_from[c] < c_lo) gather(c, trouble);
+      if (gather_from[c] < c_lo) gather(c, trouble, tid, kcut);
     if (trouble) {
 #pragma omp atomic
       scanned_trouble |= trouble;
