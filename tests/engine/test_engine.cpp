@@ -130,6 +130,29 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
       ASSERT_EQ(end[0][k], end[t - 1][k]) << "entry " << k << ", " << t << " threads";
 }
 
+TEST(Engine, AnIdOutsideTheListsRangeIsNamedWhateverTheThreads) {
+  // The rebuild checks ids (its pairs' roles go by id, in 32 bits) on each thread's range;
+  // the message names the first bad particle in index order, as a serial check would.
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    SimState s;
+    add_sand(s, 1e8, 0.5);
+    random_cloud(s, 300, 0.016, 1e-3, 1.0, 42);
+    cube_walls(s, 0.016);
+    s.dt = 2e-6;
+    s.particles.id[120] = std::int64_t(1) << 32;
+    s.particles.id[250] = -3;
+    auto models = make_models(s, false);
+    try {
+      started_engine(s, models);
+      ADD_FAILURE() << "no error, " << threads << " threads";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("particle id 4294967296 outside [0, 2^32)"), std::string::npos)
+          << e.what() << ", " << threads << " threads";
+    }
+  }
+}
+
 TEST(Engine, ResultsDoNotDependOnTheVectorLevel) {
   // The contact kernels and the neighbour search's inner loop run at the CPU's widest
   // vector level (grainlab/simd.hpp), each lane doing the scalar operations, no FMA: a

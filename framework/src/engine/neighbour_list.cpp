@@ -31,17 +31,42 @@ double reach_of(const Particles& P, const std::array<double, 3>& p) {
 void DemEngine::Impl::build() {
   Particles& P = s.particles;
   const std::size_t n = P.size();
-  rmax = 0; rmin = std::numeric_limits<double>::infinity();
-  for (std::size_t a = 0; a < n; ++a) {
-    rmax = std::max(rmax, P.radius[a]);
-    rmin = std::min(rmin, P.radius[a]);
-    if (P.id[a] < 0 || P.id[a] >= (std::int64_t(1) << 32))
-      throw InputError("particle id " + std::to_string(P.id[a]) + " outside [0, 2^32)");
-  }
-  if (opt.skin <= 0) opt.skin = n ? 0.2 * rmin : 1e-4;  // 0.1 x smallest diameter
-  s.skin = opt.skin;
   chunk = chunk_for(n);  // the force pass's chunks for this list (engine_impl.hpp)
   stats.chunk = chunk;
+  // The loops over every particle run on the threads' ranges of the force pass
+  // (particles_of), so each reads the particles whose lines its core holds (read by one
+  // thread, the other half crossed between the cores at every rebuild). Minima and
+  // maxima: the same whatever the order.
+  rmax = 0; rmin = std::numeric_limits<double>::infinity();
+  double lo[3] = {rmin, rmin, rmin}, hi[3] = {-rmin, -rmin, -rmin};
+  std::int64_t bad_id = -1;  // one of the ids outside [0, 2^32), if any
+#pragma omp parallel
+  {
+    const auto [a0, a1] = particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    double r_hi = 0, r_lo = std::numeric_limits<double>::infinity();
+    double l[3] = {r_lo, r_lo, r_lo}, h[3] = {-r_lo, -r_lo, -r_lo};
+    std::int64_t bad = -1;
+    for (std::size_t a = a0; a < a1; ++a) {
+      r_hi = std::max(r_hi, P.radius[a]);
+      r_lo = std::min(r_lo, P.radius[a]);
+      if (P.id[a] < 0 || P.id[a] >= (std::int64_t(1) << 32)) bad = P.id[a] < 0 ? 0 : P.id[a];
+      const double p[3] = {P.x[a], P.y[a], P.z[a]};
+      for (int d = 0; d < 3; ++d) { l[d] = std::min(l[d], p[d]); h[d] = std::max(h[d], p[d]); }
+    }
+#pragma omp critical(grainlab_build_bounds)
+    {
+      rmax = std::max(rmax, r_hi);
+      rmin = std::min(rmin, r_lo);
+      for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], l[d]); hi[d] = std::max(hi[d], h[d]); }
+      if (bad >= 0) bad_id = bad;
+    }
+  }
+  if (bad_id >= 0)
+    for (std::size_t a = 0; a < n; ++a)  // name the first, as a serial check would
+      if (P.id[a] < 0 || P.id[a] >= (std::int64_t(1) << 32))
+        throw InputError("particle id " + std::to_string(P.id[a]) + " outside [0, 2^32)");
+  if (opt.skin <= 0) opt.skin = n ? 0.2 * rmin : 1e-4;  // 0.1 x smallest diameter
+  s.skin = opt.skin;
 
   if (n == 0) {
     pp_cand = {}; pw_cand = {};
@@ -54,12 +79,7 @@ void DemEngine::Impl::build() {
     return;
   }
 
-  // Linked cells over the particles' bounding box.
-  double lo[3] = {P.x[0], P.y[0], P.z[0]}, hi[3] = {P.x[0], P.y[0], P.z[0]};
-  for (std::size_t a = 0; a < n; ++a) {
-    const double p[3] = {P.x[a], P.y[a], P.z[a]};
-    for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], p[d]); hi[d] = std::max(hi[d], p[d]); }
-  }
+  // Linked cells over the particles' bounding box (lo, hi above).
   double cell = 2 * rmax + opt.skin;
   long dims[3];
   for (;;) {
@@ -80,7 +100,11 @@ void DemEngine::Impl::build() {
     return (c[2] * dims[1] + c[1]) * dims[0] + c[0];
   };
   std::vector<long> pc(n);
-  for (std::size_t a = 0; a < n; ++a) pc[a] = cell_of(a);
+#pragma omp parallel
+  {
+    const auto [a0, a1] = particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    for (std::size_t a = a0; a < a1; ++a) pc[a] = cell_of(a);
+  }
 
   // Spatial sort: particles in cell order, for cache locality of the pair loops.
   std::vector<std::uint32_t> order;
@@ -116,9 +140,13 @@ void DemEngine::Impl::build() {
   cell_cols.resize(4 * n);
   double* cols = cell_cols.data();
   const detail::CellColumns cc{cols, cols + n, cols + 2 * n, cols + 3 * n, clist.data()};
-  for (std::size_t q = 0; q < n; ++q) {
-    const std::uint32_t a = clist[q];
-    cols[q] = P.x[a]; cols[n + q] = P.y[a]; cols[2 * n + q] = P.z[a]; cols[3 * n + q] = P.radius[a];
+#pragma omp parallel
+  {  // in cell order, which after a sort is the particles' (their ranges)
+    const auto [q0, q1] = particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    for (std::size_t q = q0; q < q1; ++q) {
+      const std::uint32_t a = clist[q];
+      cols[q] = P.x[a]; cols[n + q] = P.y[a]; cols[2 * n + q] = P.z[a]; cols[3 * n + q] = P.radius[a];
+    }
   }
   // the highest particle index in each cell: a run whose cells hold none above a is skipped
   // (after a spatial sort, the runs below and behind a's cell)
@@ -270,7 +298,14 @@ void DemEngine::Impl::build() {
 
   carry_history(order.empty() ? nullptr : &order);
   reserve_pair_storage();
-  x0 = P.x; y0 = P.y; z0 = P.z;
+  x0.resize(n); y0.resize(n); z0.resize(n);
+#pragma omp parallel
+  {
+    const auto [a0, a1] = particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    std::copy(P.x.begin() + std::ptrdiff_t(a0), P.x.begin() + std::ptrdiff_t(a1), x0.begin() + std::ptrdiff_t(a0));
+    std::copy(P.y.begin() + std::ptrdiff_t(a0), P.y.begin() + std::ptrdiff_t(a1), y0.begin() + std::ptrdiff_t(a0));
+    std::copy(P.z.begin() + std::ptrdiff_t(a0), P.z.begin() + std::ptrdiff_t(a1), z0.begin() + std::ptrdiff_t(a0));
+  }
   wall_offset0.clear();
   wall_n0.clear();
   wall_point0.clear();
@@ -323,6 +358,7 @@ void DemEngine::Impl::index_gather_sources() {
   const std::size_t chunks = (n + chunk - 1) / chunk;
   gather_from.resize(chunks);
   reach.resize(chunks);
+#pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < chunks; ++c) {
     std::uint32_t lowest = static_cast<std::uint32_t>(c);  // its own rows
     const std::size_t a0 = c * chunk, a1 = std::min(n, a0 + chunk);
