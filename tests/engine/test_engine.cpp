@@ -9,6 +9,7 @@
 #include <memory>
 #include <random>
 
+#include "../../framework/src/engine/boundary_choice.hpp"
 #include "engine_fixture.hpp"
 #include "grainlab/errors.hpp"
 #include "grainlab/simd.hpp"
@@ -83,10 +84,11 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
   // From 16,384 particles on, the force pass works in chunks of 512 (engine_impl.hpp,
   // chunk_for), where most pairs hand their partner the load inside the chunk and the
   // rest go through records and the gather. A compressed jittered lattice of 17,576
-  // grains, 150 steps with rebuilds: 1, 2 and 3 threads must agree bit for bit. With more
-  // than one thread the threads hand each other their boundary's records and loads
-  // through views and mailboxes (thread_views.hpp): a wrong head, a mailbox entry out of
-  // order or a load missed would change the sums.
+  // grains, 150 steps with rebuilds: 1, 2 and 3 threads must agree bit for bit, whichever
+  // way the threads hand each other their boundary (boundary_choice.hpp): the shared
+  // arrays, or streamed views and mailboxes (thread_views.hpp), where a wrong head, a
+  // mailbox entry out of order or a load missed would change the sums; and the measured
+  // choice, which switches between the two during the run.
   auto scene = [](int threads) {
     omp_set_num_threads(threads);
     auto sc = std::make_unique<SimState>();
@@ -108,8 +110,12 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
     s.dt = 2e-6;
     return sc;
   };
-  std::vector<double> end[3];
-  for (int t : {1, 2, 3}) {
+  struct Case { int threads; const char* way; };
+  const Case cases[] = {{1, "auto"}, {2, "streamed"}, {3, "streamed"}, {2, "shared"}, {2, "auto"}};
+  std::vector<double> end[5];
+  for (int run = 0; run < 5; ++run) {
+    const int t = cases[run].threads;
+    setenv("GRAINLAB_BOUNDARY", cases[run].way, 1);
     auto sc = scene(t);
     SimState& s = *sc;
     auto models = make_models(s, true);
@@ -121,13 +127,21 @@ TEST(Engine, LargeChunksDoNotDependOnThreadCountEither) {
     EXPECT_EQ(engine->stats().chunk, 512u);
     EXPECT_GT(engine->stats().contacts, 10000u);
     EXPECT_GT(engine->stats().rebuilds, 1);
-    if (t == 1) EXPECT_EQ(engine->stats().boundary_views, 0);
-    else EXPECT_GT(engine->stats().boundary_views, 140) << t << " threads";  // of 151 passes
-    end[t - 1] = state_by_id(s.particles);
+    const std::string way = cases[run].way;
+    const auto views = engine->stats().boundary_views;  // passes through the views, of 151
+    if (t == 1 || way == "shared") EXPECT_EQ(views, 0) << t << " threads, " << way;
+    if (way == "streamed") EXPECT_GT(views, 140) << t << " threads";
+    if (way == "auto" && t == 2) {  // its trials: both ways, kTrial passes each at least
+      EXPECT_GE(views, detail::BoundaryChoice::kTrial);
+      EXPECT_LE(views, 151 - detail::BoundaryChoice::kTrial);
+    }
+    end[run] = state_by_id(s.particles);
   }
-  for (int t : {2, 3})
+  unsetenv("GRAINLAB_BOUNDARY");
+  for (int run = 1; run < 5; ++run)
     for (std::size_t k = 0; k < end[0].size(); ++k)
-      ASSERT_EQ(end[0][k], end[t - 1][k]) << "entry " << k << ", " << t << " threads";
+      ASSERT_EQ(end[0][k], end[run][k]) << "entry " << k << ", " << cases[run].threads << " threads, "
+                                        << cases[run].way;
 }
 
 TEST(Engine, AnIdOutsideTheListsRangeIsNamedWhateverTheThreads) {

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "boundary_choice.hpp"
 #include "cell_search.hpp"
 #include "contact_set.hpp"
 #include "pair_detect.hpp"
@@ -124,8 +125,10 @@ struct DemEngine::Impl {
   std::size_t hand_over_slots = 0;
   std::unique_ptr<detail::HandOver[]> hand_over;
   // the records and loads the threads hand each other across their boundaries
-  // (thread_views.hpp; plan_views says whether this pass uses them)
-  bool views_on = false;
+  // (thread_views.hpp): plan_views says whether this pass can use them (views_possible)
+  // and whether it does (views_on: as boundary_way chooses, boundary_choice.hpp)
+  bool views_possible = false, views_on = false;
+  detail::BoundaryChoice boundary_way;
   std::vector<detail::ThreadView<4, kPart>> views;        // per thread
   std::vector<detail::LineScratch<double>> mailbox;       // per thread: the loads it receives
   std::vector<std::uint32_t> mail_start;                  // per chunk: its first mailbox entry

@@ -123,11 +123,11 @@ void DemEngine::Impl::plan_hand_over(std::size_t chunks, std::size_t nt) {
   }
 }
 
-// The views and mailboxes of this pass (thread_views.hpp): used where every thread has
-// chunks and its rows reach no further than the next thread's range, with the hand-over;
-// else the threads share xr and pk as one thread does.
+// The views and mailboxes of this pass (thread_views.hpp): possible where every thread has
+// chunks and its rows reach no further than the next thread's range, with the hand-over,
+// and used when boundary_way says so; else the threads share xr and pk as one thread does.
 void DemEngine::Impl::plan_views(std::size_t chunks, std::size_t nt) {
-  views_on = false;
+  views_possible = views_on = false;
   const std::size_t n = s.particles.size();
   if (nt < 2 || !handed_over || chunks < nt) return;
   for (std::size_t t = 0; t < nt; ++t) {
@@ -137,6 +137,8 @@ void DemEngine::Impl::plan_views(std::size_t chunks, std::size_t nt) {
     for (std::size_t c = c_lo; c < c_hi; ++c) top = std::max<std::size_t>(top, reach[c] + 1);
     if (top > (t + 1 < nt ? split.start(t + 2) : chunks)) return;
   }
+  views_possible = true;
+  if (boundary_way.way() != detail::BoundaryChoice::Way::streamed) return;
   views.resize(nt);
   mailbox.resize(nt);
   mail_start.resize(chunks);
@@ -272,6 +274,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
 
   // The plan of this pass: the threads' ranges and what each needs of the others.
   const std::size_t nt = std::size_t(omp_get_max_threads());
+  const double pass_start = omp_get_wtime();
   plan_hand_over(chunks, nt);
   plan_views(chunks, nt);
   pp.swap_history();  // last step's springs, by last step's order
@@ -534,6 +537,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     throw RunError("force pass: OpenMP gave a team other than the " + std::to_string(nt) +
                    " threads asked for (a nested parallel region?)");
   if (error) std::rethrow_exception(error);
+  if (views_possible) boundary_way.record(omp_get_wtime() - pass_start);
   pp.n = count_pp[chunks];
   pw.n = count_pw[chunks];
   bind_batches();
