@@ -132,6 +132,7 @@ struct DemEngine::Impl {
   std::vector<detail::ThreadView<4, kPart>> views;        // per thread
   std::vector<detail::LineScratch<double>> mailbox;       // per thread: the loads it receives
   std::vector<std::uint32_t> mail_start;                  // per chunk: its first mailbox entry
+  std::vector<std::size_t> view_top;                      // per thread: its view's end, in chunks
 
   Impl(SimState& st, EngineOptions o)
       : s(st),

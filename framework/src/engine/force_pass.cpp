@@ -130,12 +130,14 @@ void DemEngine::Impl::plan_views(std::size_t chunks, std::size_t nt) {
   views_possible = views_on = false;
   const std::size_t n = s.particles.size();
   if (nt < 2 || !handed_over || chunks < nt) return;
+  view_top.resize(nt);
   for (std::size_t t = 0; t < nt; ++t) {
     const std::size_t c_lo = split.start(t), c_hi = split.start(t + 1);
     if (c_lo == c_hi) return;
     std::size_t top = c_hi;  // the chunks [c_lo, top) hold what its rows read
     for (std::size_t c = c_lo; c < c_hi; ++c) top = std::max<std::size_t>(top, reach[c] + 1);
     if (top > (t + 1 < nt ? split.start(t + 2) : chunks)) return;
+    view_top[t] = top;
   }
   views_possible = true;
   if (boundary_way.way() != detail::BoundaryChoice::Way::streamed) return;
@@ -144,9 +146,7 @@ void DemEngine::Impl::plan_views(std::size_t chunks, std::size_t nt) {
   mail_start.resize(chunks);
   for (std::size_t t = 0; t < nt; ++t) {
     const std::size_t c_lo = split.start(t), c_hi = split.start(t + 1);
-    std::size_t top = c_hi;
-    for (std::size_t c = c_lo; c < c_hi; ++c) top = std::max<std::size_t>(top, reach[c] + 1);
-    views[t].place(c_lo * chunk, std::min(n, top * chunk));
+    views[t].place(c_lo * chunk, std::min(n, view_top[t] * chunk));
     std::size_t entries = 0;  // at most: every entry of the chunks that gather late
     for (std::size_t c = c_lo; c < c_hi; ++c)
       if (gather_from[c] < c_lo)
