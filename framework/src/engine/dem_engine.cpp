@@ -41,7 +41,7 @@ void DemEngine::Impl::half_kick() {
   const double h = 0.5 * s.dt;
 #pragma omp parallel
   {
-    const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
+    const auto [a0, a1] = own_particles();
     steps.half_kick(P, a0, a1, h);
   }
 }
@@ -59,7 +59,7 @@ void DemEngine::Impl::kick_and_drift() {
   double worst = 0;
 #pragma omp parallel reduction(max : worst)
   {
-    const auto [a0, a1] = particles_of(omp_get_thread_num(), omp_get_num_threads());
+    const auto [a0, a1] = own_particles();
     worst = std::max(worst, steps.kick_drift(P, x0.data(), y0.data(), z0.data(), a0, a1, dt, h));
   }
   max_disp = std::sqrt(worst);
@@ -178,7 +178,7 @@ void DemEngine::check_health(bool scanned) const {
   } else if (!trouble) {
 #pragma omp parallel reduction(| : trouble)
     {
-      const auto [a0, a1] = m.particles_of(omp_get_thread_num(), omp_get_num_threads());
+      const auto [a0, a1] = m.own_particles();
       trouble |= m.unhealthy(a0, a1);
     }
   }
@@ -253,7 +253,7 @@ double DemEngine::kinetic_energy() const {
   std::vector<double> part(nb, 0.0);
 #pragma omp parallel
   {
-    const auto [a0, a1] = m.particles_of(omp_get_thread_num(), omp_get_num_threads());
+    const auto [a0, a1] = m.own_particles();
     for (std::size_t b = a0 / block; b * block < a1; ++b)
       part[b] = detail::kinetic_energy_of(P, b * block, std::min(n, (b + 1) * block));
   }

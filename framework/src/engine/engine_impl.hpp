@@ -173,6 +173,8 @@ struct DemEngine::Impl {
   // cache (a line the other core wrote last costs a transfer: the second thread packed
   // at half the first one's speed while the two loops split the particles differently).
   std::pair<std::size_t, std::size_t> particles_of(std::size_t t, std::size_t nt) const;
+  // the calling thread's, inside a parallel region
+  std::pair<std::size_t, std::size_t> own_particles() const;
 
   // dem_engine.cpp
   void half_kick();

@@ -102,6 +102,10 @@ std::pair<std::size_t, std::size_t> DemEngine::Impl::particles_of(std::size_t t,
   return {std::min(n, c0 * chunk), std::min(n, c1 * chunk)};
 }
 
+std::pair<std::size_t, std::size_t> DemEngine::Impl::own_particles() const {
+  return particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+}
+
 // need[t]: the lowest chunk whose rows thread t's chunks read; tail_from[t]: where the
 // part of thread t's range that thread t + 1 needs begins. The hand-over works while every
 // thread needs rows of the previous thread at most.
@@ -220,7 +224,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
         FX[a] += o[0]; FY[a] += o[1]; FZ[a] += o[2];
         TX[a] += o[3]; TY[a] += o[4]; TZ[a] += o[5];
       }
-    } else {
+    } else {  // every other chunk: no mailbox, and the loop stays free of the branch
       for (std::uint32_t e = pj_start[a0]; e < pj_start[a1]; ++e) {
         const std::uint32_t a = PO[e];
         const double* o = L + std::size_t(slot[PJ[e]]) * kLoad;  // 0: zero record

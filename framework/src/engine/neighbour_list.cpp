@@ -42,7 +42,7 @@ void DemEngine::Impl::build() {
   std::int64_t bad_id = -1;  // one of the ids outside [0, 2^32), if any
 #pragma omp parallel
   {
-    const auto [a0, a1] = particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    const auto [a0, a1] = own_particles();
     double r_hi = 0, r_lo = std::numeric_limits<double>::infinity();
     double l[3] = {r_lo, r_lo, r_lo}, h[3] = {-r_lo, -r_lo, -r_lo};
     std::int64_t bad = -1;
@@ -102,7 +102,7 @@ void DemEngine::Impl::build() {
   std::vector<long> pc(n);
 #pragma omp parallel
   {
-    const auto [a0, a1] = particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    const auto [a0, a1] = own_particles();
     for (std::size_t a = a0; a < a1; ++a) pc[a] = cell_of(a);
   }
 
@@ -142,7 +142,7 @@ void DemEngine::Impl::build() {
   const detail::CellColumns cc{cols, cols + n, cols + 2 * n, cols + 3 * n, clist.data()};
 #pragma omp parallel
   {  // in cell order, which after a sort is the particles' (their ranges)
-    const auto [q0, q1] = particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    const auto [q0, q1] = own_particles();
     for (std::size_t q = q0; q < q1; ++q) {
       const std::uint32_t a = clist[q];
       cols[q] = P.x[a]; cols[n + q] = P.y[a]; cols[2 * n + q] = P.z[a]; cols[3 * n + q] = P.radius[a];
@@ -301,7 +301,7 @@ void DemEngine::Impl::build() {
   x0.resize(n); y0.resize(n); z0.resize(n);
 #pragma omp parallel
   {
-    const auto [a0, a1] = particles_of(std::size_t(omp_get_thread_num()), std::size_t(omp_get_num_threads()));
+    const auto [a0, a1] = own_particles();
     std::copy(P.x.begin() + std::ptrdiff_t(a0), P.x.begin() + std::ptrdiff_t(a1), x0.begin() + std::ptrdiff_t(a0));
     std::copy(P.y.begin() + std::ptrdiff_t(a0), P.y.begin() + std::ptrdiff_t(a1), y0.begin() + std::ptrdiff_t(a0));
     std::copy(P.z.begin() + std::ptrdiff_t(a0), P.z.begin() + std::ptrdiff_t(a1), z0.begin() + std::ptrdiff_t(a0));
