@@ -5,10 +5,11 @@
 //
 // Why: a cache line that one core wrote and the other read costs both of them a transfer,
 // and on a virtual machine whose two CPUs are far apart (build/bin/core_to_core, about
-// 200 ns a line one way) the boundary's 1,850-2,400 lines a step cost about 100 us, a
-// sixth of a two-thread step on the bench scene. A line written with streaming stores
-// costs its writer about 1 ns and goes to memory, where the reader finds it without
-// taking it from the other core (docs/performance.md).
+// 200 ns a line one way) the boundary's 1,850-2,400 lines a step cost about 100 us, 14 %
+// of a two-thread step on the bench scene. A line written with streaming stores costs its
+// writer about 1 ns and goes to memory, where the reader finds it without taking it from
+// the other core (docs/performance.md). Where the cores are near, the shared arrays are
+// faster; the pass measures which way to use (boundary_choice.hpp).
 //
 //   ThreadView  a thread's own copy of the particle records its pairs read: its range,
 //               packed by itself, and the head of the next thread's range (the partners
