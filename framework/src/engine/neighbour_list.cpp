@@ -39,17 +39,17 @@ void DemEngine::Impl::build() {
   // maxima: the same whatever the order.
   rmax = 0; rmin = std::numeric_limits<double>::infinity();
   double lo[3] = {rmin, rmin, rmin}, hi[3] = {-rmin, -rmin, -rmin};
-  std::int64_t bad_id = -1;  // one of the ids outside [0, 2^32), if any
+  bool bad_id = false;  // an id outside [0, 2^32) somewhere
 #pragma omp parallel
   {
     const auto [a0, a1] = own_particles();
     double r_hi = 0, r_lo = std::numeric_limits<double>::infinity();
     double l[3] = {r_lo, r_lo, r_lo}, h[3] = {-r_lo, -r_lo, -r_lo};
-    std::int64_t bad = -1;
+    bool bad = false;
     for (std::size_t a = a0; a < a1; ++a) {
       r_hi = std::max(r_hi, P.radius[a]);
       r_lo = std::min(r_lo, P.radius[a]);
-      if (P.id[a] < 0 || P.id[a] >= (std::int64_t(1) << 32)) bad = P.id[a] < 0 ? 0 : P.id[a];
+      bad |= P.id[a] < 0 || P.id[a] >= (std::int64_t(1) << 32);
       const double p[3] = {P.x[a], P.y[a], P.z[a]};
       for (int d = 0; d < 3; ++d) { l[d] = std::min(l[d], p[d]); h[d] = std::max(h[d], p[d]); }
     }
@@ -58,10 +58,10 @@ void DemEngine::Impl::build() {
       rmax = std::max(rmax, r_hi);
       rmin = std::min(rmin, r_lo);
       for (int d = 0; d < 3; ++d) { lo[d] = std::min(lo[d], l[d]); hi[d] = std::max(hi[d], h[d]); }
-      if (bad >= 0) bad_id = bad;
+      bad_id |= bad;
     }
   }
-  if (bad_id >= 0)
+  if (bad_id)
     for (std::size_t a = 0; a < n; ++a)  // name the first, as a serial check would
       if (P.id[a] < 0 || P.id[a] >= (std::int64_t(1) << 32))
         throw InputError("particle id " + std::to_string(P.id[a]) + " outside [0, 2^32)");
