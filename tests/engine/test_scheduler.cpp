@@ -120,7 +120,7 @@ TEST(Scheduler, EachStageRecordsItsCost) {
   auto col = [&](const char* c) { return rt::read<double>(f.id, std::string("/series/stages/") + c); };
   const auto idx = col("stage_index"), steps = col("stage_steps"), step = col("step");
   const auto wall = col("wall_time"), loop = col("loop_time"), fluid = col("fluid_time");
-  const auto rss = col("peak_rss"), particles = col("particles");
+  const auto rss = col("peak_rss"), particles = col("particles"), rebuild = col("rebuild_time");
   ASSERT_EQ(idx.size(), 3u);
   const std::array<double, 3> expected_steps{3000, 500, 250}, expected_step{3000, 3500, 3750};
   for (std::size_t k = 0; k < 3; ++k) {
@@ -131,6 +131,8 @@ TEST(Scheduler, EachStageRecordsItsCost) {
     EXPECT_GT(loop[k], 0.0);
     EXPECT_LE(loop[k], wall[k]);
     EXPECT_EQ(fluid[k], 0.0);  // no fluid in this graph
+    EXPECT_GT(rebuild[k], 0.0);  // every stage starts with a build
+    EXPECT_LE(rebuild[k], wall[k]);
     EXPECT_GT(rss[k], 1e6);    // the process holds at least its libraries
     if (k > 0) EXPECT_GE(rss[k], rss[k - 1]);
   }

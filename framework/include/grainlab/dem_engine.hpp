@@ -23,6 +23,7 @@ struct EngineOptions {
 struct EngineStats {
   std::int64_t rebuilds = 0;
   std::int64_t sorts = 0;
+  double build_seconds = 0;     // wall time in neighbour-list builds, all of them so far
   std::size_t pairs = 0;        // candidate pairs in the Verlet list
   std::size_t contacts = 0;     // touching particle-particle pairs, last step
   std::size_t wall_contacts = 0;

@@ -29,6 +29,12 @@ double reach_of(const Particles& P, const std::array<double, 3>& p) {
 }  // namespace
 
 void DemEngine::Impl::build() {
+  // what the builds cost (the stages' rebuild_time, docs/results.md), whichever way out
+  struct Clock {
+    double& sum;
+    double t0 = omp_get_wtime();
+    ~Clock() { sum += omp_get_wtime() - t0; }
+  } clock{stats.build_seconds};
   Particles& P = s.particles;
   const std::size_t n = P.size();
   chunk = chunk_for(n);  // the force pass's chunks for this list (engine_impl.hpp)
@@ -193,6 +199,7 @@ void DemEngine::Impl::build() {
   C.start.assign(n + 1, 0);
   const std::size_t nmat = s.materials.size() ? s.materials.size() : 1;
   found.resize(nt);  // kept between builds: no page faults for fresh buffers
+  std::vector<std::size_t> found_count(nt, 0);  // how many partners each thread found
   pj_count.resize(nt);
   wall_found.resize(nt);
   std::size_t npairs = 0;
@@ -217,11 +224,18 @@ void DemEngine::Impl::build() {
       w = search(a, buf, w);
       C.start[a + 1] = static_cast<std::uint32_t>(w - before);
     }
+    found_count[tid] = w;
 #pragma omp barrier
+    {  // this thread's rows start after the earlier threads' pairs (the serial running
+       // sum over every row took 90 us of a 2.1 ms two-thread rebuild, far state)
+      std::uint32_t at = 0;
+      for (std::size_t t = 0; t < tid; ++t) at += static_cast<std::uint32_t>(found_count[t]);
+      for (std::size_t a = first; a < last; ++a) C.start[a + 1] = at += C.start[a + 1];
+    }
 #pragma omp single
     {
-      for (std::size_t a = 0; a < n; ++a) C.start[a + 1] += C.start[a];
-      npairs = C.start[n];
+      npairs = 0;
+      for (std::size_t t = 0; t < team; ++t) npairs += found_count[t];
       C.i.resize(npairs);
       C.j.resize(npairs);
       C.pair_type.resize(npairs);

@@ -391,6 +391,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     const json& st = stages[si];
     const std::string sptr = "/stages/" + std::to_string(si);
     const auto stage_wall0 = std::chrono::steady_clock::now();
+    const double build_seconds0 = engine.stats().build_seconds;
     StageProbe probe;
     probe.index = si;
     probe.stage = st.at("name").get<std::string>();
@@ -703,6 +704,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     loop_seconds += stage_loop;
     particle_steps += double(s.step - loop_step0) * double(s.particles.size());
     const double stage_fluid = fluid_seconds() - fluid_seconds0;
+    const double stage_rebuild = engine.stats().build_seconds - build_seconds0;
     for (auto& [c, sink] : sinks) {
       s.metrics.set_writer(c->id);
       sink->observe(s, rec);
@@ -722,6 +724,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
                        {"wall_time", std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_wall0).count()},
                        {"loop_time", stage_loop},
                        {"fluid_time", stage_fluid},
+                       {"rebuild_time", stage_rebuild},
                        {"peak_rss", peak_rss_bytes()},
                        {"threads", double(threads.max_threads())},
                        {"mean_threads", threads.mean_threads()},
@@ -733,7 +736,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
                  si + 1, false, stage_t0);
     std::ostringstream o;
     o << "stage '" << s.stage << "' done at step " << s.step << ", t = " << s.time
-      << " s; neighbour rebuilds " << engine.stats().rebuilds << ", candidate pairs "
+      << " s; neighbour rebuilds " << engine.stats().rebuilds << " (this stage's took "
+      << std::setprecision(3) << stage_rebuild << std::setprecision(6) << " s), candidate pairs "
       << engine.stats().pairs << ", contacts " << engine.stats().contacts << " + "
       << engine.stats().wall_contacts << " on walls";
     if (threads.changes() > 0)
