@@ -14,13 +14,23 @@ void Metrics::set_writer(const std::string& who) {
 
 void Metrics::write(const std::string& k, double v) {
   values_[k] = v;
-  if (current_ < 0) return;
-  auto [it, fresh] = writers_.try_emplace(k, current_);
-  if (!fresh && it->second != current_)
+  check_writer(k, current_);
+}
+
+void Metrics::check_writer(const std::string& k, int writer) {
+  if (writer < 0) return;
+  auto [it, fresh] = writers_.try_emplace(k, writer);
+  if (!fresh && it->second != writer)
     throw InputError("metric '" + k + "' is written by both '" + names_[std::size_t(it->second)] +
-                     "' and '" + names_[std::size_t(current_)] +
+                     "' and '" + names_[std::size_t(writer)] +
                      "' in this stage: one metric has one writer; leave one of them out of the "
                      "stage (docs/results.md lists each metric's writer)");
+}
+
+double& Metrics::take(const std::string& k, int writer) {
+  double& v = values_[k];
+  check_writer(k, writer);
+  return v;
 }
 
 double Metrics::get(const std::string& k) const {

@@ -549,19 +549,27 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     }
     // The load each wall carries (N) and its impulse over the stage so far (N s: the
     // momentum the walls took, e.g. a fluid's push summed whatever the coupling interval).
+    // And how many particles touch it. The scheduler's metrics are written at every step:
+    // claimed once (metrics.hpp, Handle).
     s.metrics.set_writer("scheduler");
-    // And how many particles touch it.
-    std::vector<std::array<std::string, 7>> wall_keys;
+    struct WallMetrics {
+      Metrics::Handle force[3], impulse[3], contacts;
+    };
+    std::vector<WallMetrics> wall_metrics;
     for (const auto& w : s.walls.list) {
-      std::array<std::string, 7> k;
+      WallMetrics& k = wall_metrics.emplace_back();
       for (int d = 0; d < 3; ++d) {
-        k[d] = "wall_force_" + w.name + "_" + "xyz"[d];
-        k[3 + d] = "wall_impulse_" + w.name + "_" + "xyz"[d];
-        if (!continuing) s.metrics[k[3 + d]] = 0.0;
+        k.force[d] = s.metrics["wall_force_" + w.name + "_" + "xyz"[d]].claim();
+        k.impulse[d] = s.metrics["wall_impulse_" + w.name + "_" + "xyz"[d]].claim();
+        if (!continuing) k.impulse[d].set(0.0);
       }
-      k[6] = "wall_contacts_" + w.name;
-      wall_keys.push_back(std::move(k));
+      k.contacts = s.metrics["wall_contacts_" + w.name].claim();
     }
+    Metrics::Handle time_m = s.metrics["time"].claim(), stage_time_m = s.metrics["stage_time"].claim(),
+                    step_m = s.metrics["step"].claim(), stage_step_m = s.metrics["stage_step"].claim(),
+                    energy_m = s.metrics["kinetic_energy"].claim(),
+                    overlap_m = s.metrics["max_overlap_fraction"].claim(),
+                    contacts_m = s.metrics["contacts"].claim();
     // The kinetic energy the force pass summed as it kicked, unless a component's own
     // hook may change the velocities after the kick (servos move walls only).
     bool energy_from_kick = true;
@@ -569,22 +577,21 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       for (Phase p : c->obj->phases())
         if (p == Phase::final_integrate || p == Phase::end_of_step) energy_from_kick = false;
     auto publish = [&] {
-      s.metrics["time"] = s.time;
-      s.metrics["stage_time"] = s.time - stage_t0;
-      s.metrics["step"] = double(s.step);
-      s.metrics["stage_step"] = double(s.stage_step);
-      s.metrics["kinetic_energy"] =
-          energy_from_kick ? engine.kinetic_energy_after_kick() : engine.kinetic_energy();
-      s.metrics["max_overlap_fraction"] = engine.max_overlap_fraction();
-      s.metrics["contacts"] = double(engine.stats().contacts);
+      time_m.set(s.time);
+      stage_time_m.set(s.time - stage_t0);
+      step_m.set(double(s.step));
+      stage_step_m.set(double(s.stage_step));
+      energy_m.set(energy_from_kick ? engine.kinetic_energy_after_kick() : engine.kinetic_energy());
+      overlap_m.set(engine.max_overlap_fraction());
+      contacts_m.set(double(engine.stats().contacts));
       for (std::size_t k = 0; k < s.walls.list.size(); ++k) {
-        for (int d = 0; d < 3; ++d) s.metrics[wall_keys[k][d]] = s.walls.list[k].force[d];
-        s.metrics[wall_keys[k][6]] = double(s.walls.list[k].contacts);
+        for (int d = 0; d < 3; ++d) wall_metrics[k].force[d].set(s.walls.list[k].force[d]);
+        wall_metrics[k].contacts.set(double(s.walls.list[k].contacts));
       }
     };
     auto add_impulse = [&] {
       for (std::size_t k = 0; k < s.walls.list.size(); ++k)
-        for (int d = 0; d < 3; ++d) s.metrics[wall_keys[k][3 + d]] += s.walls.list[k].force[d] * s.dt;
+        for (int d = 0; d < 3; ++d) wall_metrics[k].impulse[d].add(s.walls.list[k].force[d] * s.dt);
     };
     s.metrics.set_writer("scheduler");
     publish();
