@@ -47,7 +47,15 @@ void wait_passively_if_busy(int argc, char** argv) {
   const long threads = threads_asked(argc, argv);
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
   if (threads == 1 || (threads == 0 && cores <= 1)) return;
-  const int running = detail::machine_procs_running();  // this process included
+  // This process included. One sample also catches a process in its last moments (the
+  // previous command of a script, an MPI run's teardown): the short spin then cost a whole
+  // run 7 % (2.80 s against 2.62 s, the bench right after a LIGGGHTS run). So the others
+  // must be there in three samples over 20 ms.
+  int running = detail::machine_procs_running();
+  for (int k = 0; k < 2 && running > 1; ++k) {
+    usleep(10000);
+    running = std::min(running, detail::machine_procs_running());
+  }
   if (running <= 1) return;
   setenv("GOMP_SPINCOUNT", "100", 1);
   // No thread count asked for: as many threads as cores are free (the results do not
