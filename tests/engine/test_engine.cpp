@@ -218,6 +218,56 @@ TEST(Engine, TheKickInTheForcePassGivesTheSameBits) {
   omp_set_num_threads(before);
 }
 
+TEST(Engine, AKickAndDriftDeferredToTheForcePassGiveTheSameBits) {
+  // A Stepper told that nothing changes the particles between its steps (the scheduler's)
+  // leaves each step's first half kick and drift to the force pass, and makes the
+  // neighbour check from a bound on the displacements; near the check's limit it kicks
+  // and drifts first, as a Stepper without the promise always does (engine_impl.hpp,
+  // drift_deferred). Trajectories and rebuilds must agree bit for bit, on one thread and
+  // on two: 600 steps of the falling cloud rebuild several times, so both ways of the
+  // check are taken.
+  const int before = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Scene a(EngineOptions{}), b(EngineOptions{});
+    Stepper deferring(*a.engine, a.s, true), plain(*b.engine, b.s);
+    const int steps = 600;
+    for (int k = 0; k < steps; ++k) {
+      deferring.step();
+      plain.step();
+    }
+    const EngineStats &sa = a.engine->stats(), &sb = b.engine->stats();
+    EXPECT_EQ(sa.rebuilds, sb.rebuilds);
+    EXPECT_GE(sb.rebuilds, 4);
+    EXPECT_EQ(sb.deferred_drifts, 0);
+    // the first step has no bound yet, and a step near a rebuild drifts first
+    EXPECT_GT(sa.deferred_drifts, steps / 2);
+    EXPECT_LT(sa.deferred_drifts, steps - 1);
+    const auto xa = a.by_id(), xb = b.by_id();
+    for (std::size_t k = 0; k < xa.size(); ++k) ASSERT_EQ(xa[k], xb[k]) << "entry " << k << ", " << threads << " threads";
+  }
+  omp_set_num_threads(before);
+}
+
+TEST(Engine, AnActionBetweenThePassesKeepsTheKickAndDriftApart) {
+  // The deferral needs the particles untouched from one force pass to the next but for the
+  // neighbour check: an action that may change them after the kick, or any action before
+  // the forces (it would read them undrifted), keeps the kick and drift a pass of their
+  // own. An action that says it only reads them (the scheduler's sinks) does not.
+  auto deferred = [](Phase p, bool changes) {
+    Scene a(EngineOptions{});
+    Stepper st(*a.engine, a.s, true);
+    st.add(p, [](SimState&) {}, changes);
+    for (int k = 0; k < 40; ++k) st.step();
+    return a.engine->stats().deferred_drifts;
+  };
+  EXPECT_EQ(deferred(Phase::end_of_step, true), 0);
+  EXPECT_EQ(deferred(Phase::final_integrate, true), 0);
+  EXPECT_EQ(deferred(Phase::pre_force, false), 0);
+  EXPECT_EQ(deferred(Phase::post_integrate, false), 0);
+  EXPECT_GT(deferred(Phase::end_of_step, false), 30);
+}
+
 TEST(Engine, TheKickSumsTheKineticEnergyAPassWould) {
   // The fused pass sums each chunk's kinetic energy as it kicks it, and the chunks in
   // order: the scheduler's metric takes that sum instead of a pass of its own, so it must

@@ -31,6 +31,9 @@ struct EngineStats {
   // force passes whose threads handed each other their boundary through views and
   // mailboxes (force_pass.cpp, thread_views.hpp) rather than shared arrays
   std::int64_t boundary_views = 0;
+  // steps whose first half kick and drift waited for their force pass
+  // (initial_integrate(true)), with no pass over the particles of their own
+  std::int64_t deferred_drifts = 0;
 };
 
 class DemEngine {
@@ -46,7 +49,13 @@ class DemEngine {
   // checks the state's health at the end).
   void step();
   // The engine's parts of the phases, which the Stepper calls.
-  void initial_integrate();        // v += dt/2 a; x += dt v; walls move; clocks advance
+  // v += dt/2 a; x += dt v; walls move; clocks advance. defer_to_force_pass: the kick
+  // and drift wait for the force pass, whose threads each do their own particles just
+  // before packing them (no pass of their own); the neighbour check in between decides
+  // from a bound the last pass with the final kick found. For a caller that has changed
+  // nothing of the particles since that pass and reads or changes nothing of them before
+  // the next one (the Stepper, stepper.hpp). The same bits either way.
+  void initial_integrate(bool defer_to_force_pass = false);
   void update_neighbours();        // rebuild when a particle or wall moved > skin/2
   void compute_forces();           // zero, gravity, contacts (batched), gather to particles/walls
   void final_integrate();          // v += dt/2 a

@@ -46,10 +46,20 @@ void DemEngine::Impl::half_kick() {
   }
 }
 
-// The first half kick and the drift in one pass over the particles.
-void DemEngine::Impl::kick_and_drift() {
-  Particles& P = s.particles;
+// The first half kick and the drift: in one pass over the particles, or deferred to the
+// force pass (engine_impl.hpp, drift_deferred). The walls move now either way.
+void DemEngine::Impl::kick_and_drift(bool defer) {
   kicked_energy_step = -1;  // the velocities change
+  const std::size_t n = s.particles.size();
+  drift_deferred = defer && drift_bound >= 0 && drift_bound_dt == s.dt && x0.size() == n &&
+                   !need_build;
+  if (drift_deferred) ++stats.deferred_drifts;
+  else kick_and_drift_now();
+  for (auto& w : s.walls.list) w.advance(s.dt);
+}
+
+void DemEngine::Impl::kick_and_drift_now() {
+  Particles& P = s.particles;
   const std::size_t n = P.size();
   const double dt = s.dt, h = 0.5 * s.dt;
   if (x0.size() != n) {  // particles added since the build: measure from here, rebuild
@@ -63,7 +73,13 @@ void DemEngine::Impl::kick_and_drift() {
     worst = std::max(worst, steps.kick_drift(P, x0.data(), y0.data(), z0.data(), a0, a1, dt, h));
   }
   max_disp = std::sqrt(worst);
-  for (auto& w : s.walls.list) w.advance(dt);
+}
+
+void DemEngine::Impl::drift_now() {
+  if (!drift_deferred) return;
+  drift_deferred = false;
+  --stats.deferred_drifts;
+  kick_and_drift_now();
 }
 
 std::size_t DemEngine::Impl::declare_models(std::vector<ContactModel*> m) {
@@ -98,8 +114,8 @@ void DemEngine::set_contact_models(std::vector<ContactModel*> models) {
 }
 const std::vector<ContactModel*>& DemEngine::contact_models() const { return impl_->models; }
 
-void DemEngine::initial_integrate() {
-  impl_->kick_and_drift();
+void DemEngine::initial_integrate(bool defer_to_force_pass) {
+  impl_->kick_and_drift(defer_to_force_pass);
   impl_->s.time += impl_->s.dt;
   ++impl_->s.step;
   ++impl_->s.stage_step;
@@ -109,6 +125,12 @@ void DemEngine::update_neighbours() {
   Impl& m = *impl_;
   double wall_disp = 0;
   for (const auto& w : m.s.walls.list) wall_disp = std::max(wall_disp, w.displacement_since_build);
+  if (m.drift_deferred) {
+    // no particle can have moved further than the bound: certainly no rebuild (its margin,
+    // a billionth of the skin, covers the rounding of the displacements it bounds)
+    if (m.drift_bound + wall_disp + 1e-9 * m.opt.skin <= 0.5 * m.opt.skin) return;
+    m.drift_now();  // near the limit: the particles' own displacements decide
+  }
   if (m.need_build || m.max_disp + wall_disp > 0.5 * m.opt.skin) m.build();
 }
 
@@ -310,6 +332,7 @@ void DemEngine::Impl::rebuild_saved_list(const json& b) {
   Impl& m = *this;
   Particles& P = m.s.particles;
   auto& W = m.s.walls.list;
+  m.drift_bound = -1;  // the state is a checkpoint's
   if (b.is_null() || b.at("x0").size() != P.size() || b.at("wall_offset0").size() != W.size() ||
       P.size() == 0) {
     m.build();

@@ -79,6 +79,21 @@ struct DemEngine::Impl {
   bool no_sort_once = false;  // the next build keeps the order (a checkpoint's list rebuilt)
   std::int64_t builds_since_sort = 0;
   double max_disp = 0;  // largest particle displacement since the last build
+  // A step's first half kick and drift, deferred to its force pass: each thread kicks and
+  // drifts its own particles just before it packs them, so the step has no pass (and no
+  // fork and join) of its own for them. The neighbour check before the pass then decides
+  // from drift_bound, the largest displacement at the last force pass with the final kick
+  // plus dt times the largest speed its particles' next half kick gives them (found as it
+  // kicked them); when that reaches the check's limit the kick and drift are done at once
+  // (drift_now) and the check made on the particles, as without the deferral. The same
+  // decisions, so the same bits. Only for a caller that changes nothing of the particles
+  // between that pass and the next (DemEngine::initial_integrate).
+  bool drift_deferred = false;
+  double drift_bound = -1;     // m; < 0: none (the last pass did not kick, or a build since)
+  double drift_bound_dt = 0;   // the step it holds for
+  std::vector<double> chunk_speed;  // per chunk: the largest |v + h a|^2 after the final kick
+  std::vector<double> thread_disp;  // per thread: its deferred drift's largest squared displacement
+  void drift_now();  // the deferred kick and drift, if one is pending
   double rmax = 0, rmin = 0;
   double worst_overlap = 0;
 
@@ -151,7 +166,7 @@ struct DemEngine::Impl {
 
   // the list for the current particles, built if they changed (before a force pass)
   void ensure_list() {
-    if (need_build || pp_cand.start.size() != s.particles.size() + 1) build();
+    if (need_build || pp_cand.start.size() != s.particles.size() + 1) build();  // (drifts first)
   }
 
   // force_pass.cpp
@@ -179,7 +194,10 @@ struct DemEngine::Impl {
   // dem_engine.cpp
   void half_kick();
   void rebuild_saved_list(const json& build_record);
-  void kick_and_drift();
+  // defer: the caller's promise that nothing has changed the particles since the last force
+  // pass and that only update_neighbours comes before the next (the deferral above)
+  void kick_and_drift(bool defer);
+  void kick_and_drift_now();
   std::size_t declare_models(std::vector<ContactModel*> m);
 };
 

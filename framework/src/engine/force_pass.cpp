@@ -243,7 +243,8 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
       TZ[a] += -ra * (nx * fty - ny * ftx) + pw.mz[q];
     }
     if (kick) {  // the chunk's loads are complete: the final half kick, as half_kick() does it
-      steps.half_kick(P, a0, a1, h);
+      // (and the speed the next step's first half kick will give, for the drift's bound)
+      chunk_speed[c] = steps.half_kick_next_speed(P, a0, a1, h);
       // and its kinetic energy while its velocities are in cache (a pass of its own over
       // the particles was 2-3 % of a bench step)
       chunk_energy[c] = detail::kinetic_energy_of(P, a0, a1);
@@ -293,6 +294,11 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
   scanned_trouble = 0;
   kicked_energy_step = -1;
   chunk_energy.resize(chunks);
+  chunk_speed.resize(chunks);
+  // this step's first half kick and drift, if deferred to here (engine_impl.hpp)
+  const bool drift = drift_deferred;
+  drift_deferred = false;
+  thread_disp.assign(nt, 0.0);
   bool wrong_team = false;
 
   // No barrier inside the pass where a thread waits only for its neighbours: packed (its
@@ -320,6 +326,8 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     {
       const auto [a0, a1] = particles_of(tid, nt);
       static_assert(kPart == 8, "particle_records.hpp packs 8 doubles a particle");
+      if (drift)  // the step's deferred kick and drift, of the particles this thread packs
+        thread_disp[tid] = steps.kick_drift(P, x0.data(), y0.data(), z0.data(), a0, a1, s.dt, h);
       pack_particles(P, XR, PK, a0, a1);
       if (views_on && tid > 0) {  // the head the previous thread's rows reach, into its view
         auto& U = views[tid - 1];
@@ -541,6 +549,18 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
     throw RunError("force pass: OpenMP gave a team other than the " + std::to_string(nt) +
                    " threads asked for (a nested parallel region?)");
   if (error) std::rethrow_exception(error);
+  if (drift) {
+    double worst = 0;
+    for (double d : thread_disp) worst = std::max(worst, d);
+    max_disp = std::sqrt(worst);
+  }
+  drift_bound = -1;  // the next step's bound: from a pass that kicked every particle
+  if (kick) {
+    double fastest = 0;
+    for (std::size_t c = 0; c < chunks; ++c) fastest = std::max(fastest, chunk_speed[c]);
+    drift_bound = max_disp + s.dt * std::sqrt(fastest);
+    drift_bound_dt = s.dt;
+  }
   if (views_possible) boundary_way.record(omp_get_wtime() - pass_start);
   pp.n = count_pp[chunks];
   pw.n = count_pw[chunks];

@@ -35,6 +35,8 @@ void DemEngine::Impl::build() {
     double t0 = omp_get_wtime();
     ~Clock() { sum += omp_get_wtime() - t0; }
   } clock{stats.build_seconds};
+  drift_now();     // a build lists the particles where this step has them
+  drift_bound = -1;  // and its x0 are new (the next kicked pass gives a bound again)
   Particles& P = s.particles;
   const std::size_t n = P.size();
   chunk = chunk_for(n);  // the force pass's chunks for this list (engine_impl.hpp)

@@ -18,6 +18,10 @@ struct ParticleSteps {
   // z0) (NaN displacements ignored, as std::max(worst, d) ignores them)
   double (*kick_drift)(Particles& P, const double* x0, const double* y0, const double* z0,
                        std::size_t a0, std::size_t a1, double dt, double h);
+  // the half kick, as half_kick; returns the largest |v + h a|^2 after it over [a0, a1):
+  // the speed the next step's first half kick gives while nothing changes the particles
+  // or their loads (a NaN ignored: the health scan stops such a step)
+  double (*half_kick_next_speed)(Particles& P, std::size_t a0, std::size_t a1, double h);
   // 1 if a particle of [a0, a1) has a non-finite position, velocity, force or spin: the
   // sum of the twelve, in that order, is not finite
   int (*non_finite)(const Particles& P, std::size_t a0, std::size_t a1);

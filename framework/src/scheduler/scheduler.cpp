@@ -605,16 +605,17 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
     }
 
     // The stage's step: the components in their phases.
-    Stepper stepper(engine, s);
+    Stepper stepper(engine, s, true);  // nothing below changes the particles between steps
     for (auto& [c, f] : fluids)
       stepper.add(Phase::pre_force, [c = c, f = f, &rec](SimState& st) {
         if (c->every_step() || c->interval.due(st)) couple(*c, *f, st, rec);
       });
+    // (servos, metrics and sinks read the particles only: false, they leave them unchanged)
     for (auto& [c, sv] : servos)
       stepper.add(Phase::end_of_step, [c = c, sv = sv](SimState& st) {
         st.metrics.set_writer(c->id);
         sv->control(st, StressReader(st));
-      });
+      }, false);
     for (Instance* c : active)
       for (Phase p : c->obj->phases())
         stepper.add(p, [c, p](SimState& st) {
@@ -629,7 +630,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       s.metrics.set_writer("scheduler");
       add_impulse();
       publish();
-    });
+    }, false);
     stepper.add(Phase::end_of_step, [&](SimState& st) {
       for (auto& [c, sink] : sinks) {
         st.metrics.set_writer(c->id);
@@ -641,7 +642,7 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
           sink->observe(st, rec);
           c->interval.mark(st);
         }
-    });
+    }, false);
 
     detail::Progress progress(s.stage, opt.quiet);
     threads.stage_begin();
@@ -746,7 +747,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
       << " s; neighbour rebuilds " << engine.stats().rebuilds << " (this stage's took "
       << std::setprecision(3) << stage_rebuild << std::setprecision(6) << " s), candidate pairs "
       << engine.stats().pairs << ", contacts " << engine.stats().contacts << " + "
-      << engine.stats().wall_contacts << " on walls";
+      << engine.stats().wall_contacts << " on walls; kicks and drifts in the force pass "
+      << engine.stats().deferred_drifts;
     if (threads.changes() > 0)
       o << "; OpenMP threads " << threads.mean_threads() << " on average (at most " << threads.max_threads()
         << ", " << threads.changes() << " change(s) while other processes held cores)";

@@ -5,7 +5,14 @@
 namespace grainlab {
 
 void Stepper::step() {
-  engine_.initial_integrate();
+  // the kick and drift wait for the force pass when nothing can have changed the particles
+  // since the last step's pass, and nothing comes between them but the neighbour check
+  auto none = [&](Phase p) { return actions_[std::size_t(p)].empty(); };
+  const bool defer = back_to_back_ && kicked_ && !changed_after_kick_ &&
+                     none(Phase::initial_integrate) && none(Phase::post_integrate) &&
+                     none(Phase::pre_force);
+  kicked_ = false;
+  engine_.initial_integrate(defer);
   run(Phase::initial_integrate);
   engine_.update_neighbours();
   run(Phase::post_integrate);
@@ -16,6 +23,7 @@ void Stepper::step() {
   if (actions_[std::size_t(Phase::post_force)].empty()) {
     scanned = actions_[std::size_t(Phase::final_integrate)].empty();
     engine_.compute_forces_and_kick(scanned);
+    kicked_ = true;
   } else {
     engine_.compute_forces();
     run(Phase::post_force);
