@@ -33,6 +33,9 @@ class Stepper {
     for (auto& a : actions_) a.clear();
     changed_after_kick_ = kicked_ = false;
   }
+  // Whether an action after the kick may change the particles (and so their velocities
+  // after it: the scheduler's kinetic-energy metric then takes a pass of its own).
+  bool may_change_after_kick() const { return changed_after_kick_; }
   // initial_integrate, post_integrate (neighbours), pre_force, forces, post_force,
   // final_integrate, end_of_step (health check first).
   void step();

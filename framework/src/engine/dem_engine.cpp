@@ -53,8 +53,7 @@ void DemEngine::Impl::kick_and_drift(bool defer) {
   const std::size_t n = s.particles.size();
   drift_deferred = defer && drift_bound >= 0 && drift_bound_dt == s.dt && x0.size() == n &&
                    !need_build;
-  if (drift_deferred) ++stats.deferred_drifts;
-  else kick_and_drift_now();
+  if (!drift_deferred) kick_and_drift_now();
   for (auto& w : s.walls.list) w.advance(s.dt);
 }
 
@@ -78,7 +77,6 @@ void DemEngine::Impl::kick_and_drift_now() {
 void DemEngine::Impl::drift_now() {
   if (!drift_deferred) return;
   drift_deferred = false;
-  --stats.deferred_drifts;
   kick_and_drift_now();
 }
 

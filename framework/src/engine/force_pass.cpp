@@ -550,6 +550,7 @@ void DemEngine::Impl::forces(bool kick, bool scan) {
                    " threads asked for (a nested parallel region?)");
   if (error) std::rethrow_exception(error);
   if (drift) {
+    ++stats.deferred_drifts;
     double worst = 0;
     for (double d : thread_disp) worst = std::max(worst, d);
     max_disp = std::sqrt(worst);

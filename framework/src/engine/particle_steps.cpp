@@ -109,6 +109,15 @@ GRAINLAB_TARGET_AVX2 void kick_avx2(Particles& P, std::size_t a0, std::size_t a1
   kick_body(P, a0, a1, h);
 }
 
+// The largest of four lanes (their order does not matter to a maximum).
+GRAINLAB_TARGET_AVX2 inline double largest_lane(__m256d v) {
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, v);
+  double worst = 0;
+  for (double w : lanes) worst = std::max(worst, w);
+  return worst;
+}
+
 // The largest squared displacement four lanes at a time: max_pd(d, worst) keeps worst
 // when d is NaN, as std::max(worst, d) does, and the maximum does not depend on the order.
 GRAINLAB_TARGET_AVX2 double displacement_avx2(const Particles& P, const double* x0, const double* y0,
@@ -124,11 +133,7 @@ GRAINLAB_TARGET_AVX2 double displacement_avx2(const Particles& P, const double* 
                                     _mm256_mul_pd(ez, ez));
     worst4 = _mm256_max_pd(d, worst4);
   }
-  alignas(32) double lanes[4];
-  _mm256_store_pd(lanes, worst4);
-  double worst = 0;
-  for (double w : lanes) worst = std::max(worst, w);
-  return std::max(worst, displacement_body(P, x0, y0, z0, a, a1));
+  return std::max(largest_lane(worst4), displacement_body(P, x0, y0, z0, a, a1));
 }
 
 // The kick and the next kick's speed in one loop, four lanes at a time: v + h a rounded
@@ -165,11 +170,7 @@ GRAINLAB_TARGET_AVX2 double kick_next_speed_avx2(Particles& P, std::size_t a0, s
     worst4 = _mm256_max_pd(d, worst4);
   }
   kick_columns(vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz, inv_m, inv_i, a, a1, h);
-  alignas(32) double lanes[4];
-  _mm256_store_pd(lanes, worst4);
-  double worst = 0;
-  for (double w : lanes) worst = std::max(worst, w);
-  return std::max(worst, next_speed_columns(vx, vy, vz, fx, fy, fz, inv_m, a, a1, h));
+  return std::max(largest_lane(worst4), next_speed_columns(vx, vy, vz, fx, fy, fz, inv_m, a, a1, h));
 }
 
 GRAINLAB_TARGET_AVX2 double kick_drift_avx2(Particles& P, const double* x0, const double* y0,

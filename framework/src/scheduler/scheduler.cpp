@@ -570,12 +570,10 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
                     energy_m = s.metrics["kinetic_energy"].claim(),
                     overlap_m = s.metrics["max_overlap_fraction"].claim(),
                     contacts_m = s.metrics["contacts"].claim();
-    // The kinetic energy the force pass summed as it kicked, unless a component's own
-    // hook may change the velocities after the kick (servos move walls only).
-    bool energy_from_kick = true;
-    for (const Instance* c : active)
-      for (Phase p : c->obj->phases())
-        if (p == Phase::final_integrate || p == Phase::end_of_step) energy_from_kick = false;
+    // The kinetic energy the force pass summed as it kicked, unless an action after the
+    // kick may change the velocities (the Stepper knows, once its actions are added below;
+    // servos move walls only). The stage's first publish, before any kick, takes the pass.
+    bool energy_from_kick = false;
     auto publish = [&] {
       time_m.set(s.time);
       stage_time_m.set(s.time - stage_t0);
@@ -643,6 +641,8 @@ void run_experiment(const json& doc, const Registry& reg, const RunOptions& opt)
           c->interval.mark(st);
         }
     }, false);
+
+    energy_from_kick = !stepper.may_change_after_kick();
 
     detail::Progress progress(s.stage, opt.quiet);
     threads.stage_begin();
